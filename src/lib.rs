@@ -1,0 +1,15 @@
+//! stayrail: nonlinear dynamic analysis of long-span cable-stayed railway bridges under
+//! moving trains, scripted in Rhai (after Zhu, Wang, Davidson, Harik & Patil, 2019).
+//!
+//! The crate is organised as the design describes: `model` holds what the structure *is*
+//! (plain, serialisable data), `solve` holds what is *done* to it (algorithms that borrow a
+//! model and own only workspace), `plot` draws PNG reports, and `script` is the only place
+//! that knows Rhai.
+
+pub mod error;
+pub mod interrupt;
+pub mod output;
+pub mod repl;
+pub mod script;
+
+pub use error::{Error, Result};

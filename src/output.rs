@@ -1,0 +1,76 @@
+//! The run's output folder: every file a script writes goes under it, and is written whole
+//! (temporary file, then rename), so an interrupted run never leaves a truncated result.
+
+use crate::{Error, Result};
+use std::path::{Component, Path, PathBuf};
+
+/// Resolve `file` (relative, as a script gives it) inside `out_dir`, refusing absolute
+/// paths and `..` so that a script cannot write outside its output folder.
+pub fn resolve(out_dir: &Path, file: &str) -> Result<PathBuf> {
+    let p = Path::new(file);
+    if file.is_empty() {
+        return Err(Error::input("output file name is empty"));
+    }
+    for c in p.components() {
+        match c {
+            Component::Normal(_) | Component::CurDir => {}
+            _ => {
+                return Err(Error::input(format!(
+                    "output file '{file}' must be a relative path inside the output folder ({})",
+                    out_dir.display()
+                )))
+            }
+        }
+    }
+    Ok(out_dir.join(p))
+}
+
+/// Write `bytes` to `path` whole: into a temporary file beside it, then rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let io = |source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let tmp = tmp_path(path);
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// The temporary name used while `path` is being written (`.name.partial`).
+pub fn tmp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.partial"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refuses_paths_outside_the_output_folder() {
+        let out = Path::new("out");
+        assert!(resolve(out, "a/b.png").is_ok());
+        let e = resolve(out, "../b.png").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "output file '../b.png' must be a relative path inside the output folder (out)"
+        );
+        assert!(resolve(out, "/tmp/b.png").is_err());
+    }
+
+    #[test]
+    fn writes_whole_files() {
+        let dir = std::env::temp_dir().join(format!("stayrail-out-{}", std::process::id()));
+        let f = dir.join("x.txt");
+        write_atomic(&f, b"hello").unwrap();
+        assert_eq!(std::fs::read(&f).unwrap(), b"hello");
+        assert!(!tmp_path(&f).exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,198 @@
+//! The Rhai engine: one [`create_engine`] serves the REPL, the script runner and the tests.
+//!
+//! Each area of the program registers its script names in its own submodule through
+//! [`Api::add`], which records a documentation entry (signature, text and a runnable example)
+//! next to the registration, so that `help("name")`, `stayrail doc` and the test that runs
+//! every example all read the same list.
+
+pub mod opts;
+pub mod run;
+
+use crate::Error;
+use rhai::{Dynamic, Engine, EvalAltResult, FuncRegistration, Position};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The result type of a registered function.
+pub type Rr<T> = std::result::Result<T, Box<EvalAltResult>>;
+
+/// Turn a stayrail [`Error`] into a Rhai runtime error; Rhai fills in the call position.
+pub fn rhai_err(e: Error) -> Box<EvalAltResult> {
+    EvalAltResult::ErrorRuntime(Dynamic::from(e.to_string()), Position::NONE).into()
+}
+
+/// `?`-friendly conversion of stayrail results inside registered functions.
+pub trait OrRhai<T> {
+    /// Convert the error into a Rhai runtime error.
+    fn rhai(self) -> Rr<T>;
+}
+
+impl<T> OrRhai<T> for crate::Result<T> {
+    fn rhai(self) -> Rr<T> {
+        self.map_err(rhai_err)
+    }
+}
+
+/// Where a script runs: its output folder and where `import` looks for modules.
+#[derive(Debug, Clone)]
+pub struct ScriptEnv {
+    /// Every file the script writes goes under this folder.
+    pub out_dir: PathBuf,
+    /// The folder of the script being run (modules next to it are found first).
+    pub script_dir: Option<PathBuf>,
+}
+
+impl ScriptEnv {
+    /// An environment writing to `out_dir`, importing from `script_dir` and the stdlib.
+    pub fn new(out_dir: impl Into<PathBuf>, script_dir: Option<PathBuf>) -> Self {
+        ScriptEnv {
+            out_dir: out_dir.into(),
+            script_dir,
+        }
+    }
+}
+
+/// The folder of stayrail's Rhai standard library (`STAYRAIL_STDLIB` overrides it).
+pub fn stdlib_dir() -> PathBuf {
+    std::env::var_os("STAYRAIL_STDLIB")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib")))
+}
+
+/// One documented script function.
+#[derive(Debug, Clone)]
+pub struct FnDoc {
+    /// Script name.
+    pub name: &'static str,
+    /// Signature as a user would write it, e.g. `m.node(x, y, z) -> id`.
+    pub signature: &'static str,
+    /// What it does, units and conventions.
+    pub doc: &'static str,
+    /// A runnable example (a complete script; it may rely on nothing but the engine).
+    pub example: &'static str,
+}
+
+/// Registers functions into an engine and records their documentation.
+pub struct Api<'e> {
+    /// The engine being built.
+    pub engine: &'e mut Engine,
+    /// The environment the engine's functions write to.
+    pub env: Arc<ScriptEnv>,
+    docs: Vec<FnDoc>,
+}
+
+impl Api<'_> {
+    /// Record the documentation of `name` and return its registration, to be finished with
+    /// `.register_into_engine(api.engine, f)`. Overloads pass [`Doc::Overload`] so that a
+    /// name has one entry.
+    ///
+    /// ```ignore
+    /// api.reg("kmh", doc("kmh(v) -> m/s", "...", "kmh(120)"))
+    ///     .register_into_engine(api.engine, |v: Dynamic| ...);
+    /// ```
+    pub fn reg(&mut self, name: &'static str, doc: Doc) -> FuncRegistration {
+        let mut reg = FuncRegistration::new(name);
+        if let Doc::Full {
+            signature,
+            doc,
+            example,
+        } = doc
+        {
+            reg = reg.with_comments([format!("/// {signature}\n/// {doc}")]);
+            self.docs.push(FnDoc {
+                name,
+                signature,
+                doc,
+                example,
+            });
+        }
+        reg
+    }
+}
+
+/// The documentation passed with a registration.
+pub enum Doc {
+    /// The entry for a name: signature, text, runnable example.
+    Full {
+        /// Signature as written in scripts.
+        signature: &'static str,
+        /// Explanation.
+        doc: &'static str,
+        /// Runnable example.
+        example: &'static str,
+    },
+    /// Another overload of an already documented name.
+    Overload,
+}
+
+/// Shorthand for [`Doc::Full`].
+pub fn doc(signature: &'static str, doc: &'static str, example: &'static str) -> Doc {
+    Doc::Full {
+        signature,
+        doc,
+        example,
+    }
+}
+
+/// Build the engine used everywhere: all stayrail functions registered, `import` resolving
+/// next to the script and in the stdlib, Ctrl-C able to stop a running script.
+pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
+    let mut engine = Engine::new();
+    engine.set_max_expr_depths(256, 256);
+    engine.on_progress(|_| {
+        if crate::interrupt::requested() {
+            Some(Dynamic::from("interrupted by the user"))
+        } else {
+            None
+        }
+    });
+    let mut resolvers = rhai::module_resolvers::ModuleResolversCollection::new();
+    if let Some(dir) = &env.script_dir {
+        resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(dir));
+    }
+    resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
+        stdlib_dir(),
+    ));
+    engine.set_module_resolver(resolvers);
+
+    let env = Arc::new(env);
+    let mut api = Api {
+        engine: &mut engine,
+        env,
+        docs: Vec::new(),
+    };
+    register_all(&mut api);
+    let docs = Arc::new(std::mem::take(&mut api.docs));
+    register_help(&mut engine, docs.clone());
+    (engine, docs)
+}
+
+/// Every area's registrations, in the order `help()` lists them.
+fn register_all(api: &mut Api) {
+    let _ = api;
+}
+
+/// `help()` and `help(name)`, reading the recorded documentation.
+fn register_help(engine: &mut Engine, docs: Arc<Vec<FnDoc>>) {
+    let d = docs.clone();
+    engine.register_fn("help", move || -> String {
+        let mut s = String::from("stayrail functions (help(\"name\") for one):\n");
+        for f in d.iter() {
+            s.push_str(&format!("  {}\n", f.signature));
+        }
+        s
+    });
+    engine.register_fn("help", move |name: &str| -> Rr<String> {
+        let hits: Vec<&FnDoc> = docs.iter().filter(|f| f.name == name).collect();
+        if hits.is_empty() {
+            return Err(rhai_err(Error::input(format!(
+                "help: no function named '{name}'; help() lists them all"
+            ))));
+        }
+        Ok(hits
+            .iter()
+            .map(|f| format!("{}\n\n{}\n\nExample:\n{}\n", f.signature, f.doc, f.example))
+            .collect::<Vec<_>>()
+            .join("\n"))
+    });
+}
