@@ -9,6 +9,7 @@
 pub mod error;
 pub mod interrupt;
 pub mod output;
+pub mod plot;
 pub mod repl;
 pub mod script;
 
