@@ -14,3 +14,5 @@ pub mod repl;
 pub mod script;
 
 pub use error::{Error, Result};
+pub mod model;
+pub mod solve;

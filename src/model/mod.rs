@@ -1,0 +1,452 @@
+//! What the structure *is*: nodes, materials, sections, elements, stays, supports, rigid
+//! links, masses, loads and gravity. Plain data (serde); no matrices, no factorisations,
+//! no solution state. Every builder method checks its input and names the offending thing.
+
+pub mod cable;
+pub mod element;
+
+use crate::{Error, Result};
+use element::beam;
+use element::cable::CableProps;
+use element::vec3::{norm, sub, M3};
+use serde::{Deserialize, Serialize};
+
+/// Names of the six node directions, in DOF order.
+pub const DOF_NAMES: [&str; 6] = ["ux", "uy", "uz", "rx", "ry", "rz"];
+
+/// An isotropic material.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    /// Young's modulus (Pa).
+    pub e: f64,
+    /// Poisson's ratio.
+    pub nu: f64,
+    /// Density (kg/m³).
+    pub rho: f64,
+}
+
+impl Material {
+    /// Shear modulus E / (2(1 + ν)).
+    pub fn g(&self) -> f64 {
+        self.e / (2.0 * (1.0 + self.nu))
+    }
+}
+
+/// A beam cross-section. `iy` is the second moment about the local y axis (bending in the
+/// local x–z plane; for a deck with `up` = z this is vertical bending), `iz` about local z.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Section {
+    /// Area (m²).
+    pub a: f64,
+    /// Second moment about local y (m⁴).
+    pub iy: f64,
+    /// Second moment about local z (m⁴).
+    pub iz: f64,
+    /// Torsion constant (m⁴).
+    pub j: f64,
+    /// Polar second moment for torsional inertia (m⁴); `iy + iz` unless given.
+    pub ip: f64,
+    /// Non-structural mass carried along the member (kg/m): ballast, track, equipment.
+    pub extra_mass: f64,
+}
+
+/// One element of the model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ElementDef {
+    /// A corotational beam-column.
+    Beam {
+        /// End nodes.
+        nodes: [usize; 2],
+        /// Material id.
+        material: usize,
+        /// Section id.
+        section: usize,
+        /// Initial element frame (columns: local x, y, z).
+        frame: M3<f64>,
+    },
+    /// One segment of a stay cable.
+    Cable {
+        /// End nodes.
+        nodes: [usize; 2],
+        /// Stay the segment belongs to.
+        stay: usize,
+    },
+    /// A spring–dashpot in three global directions.
+    Spring {
+        /// End nodes.
+        nodes: [usize; 2],
+        /// Stiffness kx, ky, kz (N/m).
+        k: [f64; 3],
+        /// Damping cx, cy, cz (N·s/m).
+        c: [f64; 3],
+    },
+}
+
+impl ElementDef {
+    /// The element's end nodes.
+    pub fn nodes(&self) -> [usize; 2] {
+        match self {
+            ElementDef::Beam { nodes, .. }
+            | ElementDef::Cable { nodes, .. }
+            | ElementDef::Spring { nodes, .. } => *nodes,
+        }
+    }
+
+    /// Kind name for messages.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ElementDef::Beam { .. } => "beam",
+            ElementDef::Cable { .. } => "cable segment",
+            ElementDef::Spring { .. } => "spring",
+        }
+    }
+}
+
+/// A stay cable: a chain of cable segments between two anchor nodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stay {
+    /// Node ids along the stay, first anchor to last.
+    pub nodes: Vec<usize>,
+    /// Element ids of its segments, in the same order.
+    pub elements: Vec<usize>,
+    /// Young's modulus of the cable steel (Pa).
+    pub e: f64,
+    /// Metallic area (m²).
+    pub area: f64,
+    /// Density used for mass and self-weight (kg/m³).
+    pub rho: f64,
+    /// Initial force P0 of every segment in the geometry as built (N); see [`cable`].
+    pub tension: f64,
+    /// One element with Ernst's modulus (OECS) rather than many segments (MECS).
+    pub oecs: bool,
+    /// Tension-only segments.
+    pub slack: bool,
+}
+
+impl Stay {
+    /// Segment properties for segment `k` of length `l0`.
+    pub fn props(&self, l0: f64) -> CableProps {
+        CableProps {
+            e: self.e,
+            area: self.area,
+            l0,
+            slack: self.slack,
+        }
+    }
+}
+
+/// The finite-element model of a bridge.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Model {
+    /// Node positions as built (m).
+    pub nodes: Vec<[f64; 3]>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Sections.
+    pub sections: Vec<Section>,
+    /// Elements.
+    pub elements: Vec<ElementDef>,
+    /// Stay cables.
+    pub stays: Vec<Stay>,
+    /// Fixed directions of each node.
+    pub fixed: Vec<[bool; 6]>,
+    /// Lumped mass at each node (kg), acting in the three translations.
+    pub mass: Vec<f64>,
+    /// Nodal load at each node: fx fy fz mx my mz (N, N·m).
+    pub load: Vec<[f64; 6]>,
+    /// Rigid links: (master, slave).
+    pub rigid: Vec<(usize, usize)>,
+    /// Gravitational acceleration (m/s², acting in −z); 0 = no self-weight.
+    pub gravity: f64,
+}
+
+fn positive(ctx: &str, key: &str, x: f64) -> Result<f64> {
+    if x > 0.0 && x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::input(format!("{ctx}: '{key}' must be > 0, got {x}")))
+    }
+}
+
+fn nonneg(ctx: &str, key: &str, x: f64) -> Result<f64> {
+    if x >= 0.0 && x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::input(format!("{ctx}: '{key}' must be >= 0, got {x}")))
+    }
+}
+
+impl Model {
+    /// An empty model.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Check that `id` is a node of the model.
+    pub fn check_node(&self, ctx: &str, id: usize) -> Result<()> {
+        if id < self.nodes.len() {
+            Ok(())
+        } else if self.nodes.is_empty() {
+            Err(Error::input(format!(
+                "{ctx}: unknown node id {id} (the model has no nodes yet)"
+            )))
+        } else {
+            Err(Error::input(format!(
+                "{ctx}: unknown node id {id} (the model has {} nodes: 0..{})",
+                self.nodes.len(),
+                self.nodes.len() - 1
+            )))
+        }
+    }
+
+    /// Check that `id` is a stay of the model.
+    pub fn check_stay(&self, ctx: &str, id: usize) -> Result<()> {
+        if id < self.stays.len() {
+            Ok(())
+        } else {
+            Err(Error::input(format!(
+                "{ctx}: unknown cable id {id} (the model has {} cables)",
+                self.stays.len()
+            )))
+        }
+    }
+
+    /// Add a node at `x`; returns its id.
+    pub fn add_node(&mut self, x: [f64; 3]) -> Result<usize> {
+        if x.iter().any(|c| !c.is_finite()) {
+            return Err(Error::input(format!(
+                "node: coordinates must be finite, got {x:?}"
+            )));
+        }
+        self.nodes.push(x);
+        self.fixed.push([false; 6]);
+        self.mass.push(0.0);
+        self.load.push([0.0; 6]);
+        Ok(self.nodes.len() - 1)
+    }
+
+    /// Add a material; returns its id.
+    pub fn add_material(&mut self, m: Material) -> Result<usize> {
+        positive("material", "e", m.e)?;
+        nonneg("material", "rho", m.rho)?;
+        if !(m.nu > -1.0 && m.nu < 0.5) {
+            return Err(Error::input(format!(
+                "material: 'nu' must lie in (-1, 0.5), got {}",
+                m.nu
+            )));
+        }
+        self.materials.push(m);
+        Ok(self.materials.len() - 1)
+    }
+
+    /// Add a section; returns its id.
+    pub fn add_section(&mut self, s: Section) -> Result<usize> {
+        positive("section", "a", s.a)?;
+        positive("section", "iy", s.iy)?;
+        positive("section", "iz", s.iz)?;
+        positive("section", "j", s.j)?;
+        positive("section", "ip", s.ip)?;
+        nonneg("section", "extra_mass", s.extra_mass)?;
+        self.sections.push(s);
+        Ok(self.sections.len() - 1)
+    }
+
+    fn two_nodes(&self, ctx: &str, a: usize, b: usize) -> Result<f64> {
+        self.check_node(ctx, a)?;
+        self.check_node(ctx, b)?;
+        let l = norm(&sub(&self.nodes[b], &self.nodes[a]));
+        if l <= 1e-9 * (1.0 + norm(&self.nodes[a])) {
+            return Err(Error::input(format!(
+                "{ctx}: nodes {a} and {b} are at the same position (zero length)"
+            )));
+        }
+        Ok(l)
+    }
+
+    /// Add a beam between nodes `a` and `b`; `up` orients the local z axis (default global z,
+    /// or global x for a vertical member). Returns the element id.
+    pub fn add_beam(
+        &mut self,
+        a: usize,
+        b: usize,
+        material: usize,
+        section: usize,
+        up: Option<[f64; 3]>,
+    ) -> Result<usize> {
+        self.two_nodes("beam", a, b)?;
+        if material >= self.materials.len() {
+            return Err(Error::input(format!(
+                "beam: unknown material id {material} (the model has {} materials)",
+                self.materials.len()
+            )));
+        }
+        if section >= self.sections.len() {
+            return Err(Error::input(format!(
+                "beam: unknown section id {section} (the model has {} sections)",
+                self.sections.len()
+            )));
+        }
+        let (x1, x2) = (self.nodes[a], self.nodes[b]);
+        let up = up.unwrap_or_else(|| beam::default_up(&x1, &x2));
+        let frame = beam::initial_frame(&x1, &x2, &up).ok_or_else(|| {
+            Error::input(format!(
+                "beam: 'up' {up:?} is parallel to the beam from node {a} to node {b}"
+            ))
+        })?;
+        self.elements.push(ElementDef::Beam {
+            nodes: [a, b],
+            material,
+            section,
+            frame,
+        });
+        Ok(self.elements.len() - 1)
+    }
+
+    /// Add a spring–dashpot between nodes `a` and `b`; returns the element id.
+    pub fn add_spring(&mut self, a: usize, b: usize, k: [f64; 3], c: [f64; 3]) -> Result<usize> {
+        self.check_node("spring", a)?;
+        self.check_node("spring", b)?;
+        if a == b {
+            return Err(Error::input(format!(
+                "spring: both ends are node {a}; a spring joins two nodes"
+            )));
+        }
+        for (i, n) in ["kx", "ky", "kz"].iter().enumerate() {
+            nonneg("spring", n, k[i])?;
+        }
+        for (i, n) in ["cx", "cy", "cz"].iter().enumerate() {
+            nonneg("spring", n, c[i])?;
+        }
+        self.elements.push(ElementDef::Spring {
+            nodes: [a, b],
+            k,
+            c,
+        });
+        Ok(self.elements.len() - 1)
+    }
+
+    /// Tie node `slave` rigidly to node `master` (master–slave elimination).
+    pub fn add_rigid(&mut self, master: usize, slave: usize) -> Result<()> {
+        self.check_node("rigid", master)?;
+        self.check_node("rigid", slave)?;
+        if master == slave {
+            return Err(Error::input(format!(
+                "rigid: node {master} cannot be tied to itself"
+            )));
+        }
+        for &(m, s) in &self.rigid {
+            if s == slave {
+                return Err(Error::input(format!(
+                    "rigid: node {slave} is already tied to node {m}"
+                )));
+            }
+            if s == master {
+                return Err(Error::input(format!(
+                    "rigid: node {master} is itself tied to node {m}; tie node {slave} to node {m} instead"
+                )));
+            }
+            if m == slave {
+                return Err(Error::input(format!(
+                    "rigid: node {slave} is the master of node {s}; a slave cannot be a master"
+                )));
+            }
+        }
+        self.rigid.push((master, slave));
+        Ok(())
+    }
+
+    /// Fix the directions named in `dirs` ("all", "xyz", or names such as "x y z rx").
+    pub fn fix(&mut self, node: usize, dirs: &str) -> Result<()> {
+        self.check_node("fix", node)?;
+        let mut f = self.fixed[node];
+        for w in dirs.split(|c: char| c.is_whitespace() || c == ',') {
+            match w {
+                "" => {}
+                "all" => f = [true; 6],
+                "xyz" => f[..3].copy_from_slice(&[true; 3]),
+                "rxyz" => f[3..].copy_from_slice(&[true; 3]),
+                "x" | "ux" => f[0] = true,
+                "y" | "uy" => f[1] = true,
+                "z" | "uz" => f[2] = true,
+                "rx" => f[3] = true,
+                "ry" => f[4] = true,
+                "rz" => f[5] = true,
+                other => {
+                    return Err(Error::input(format!(
+                        "fix: unknown direction '{other}'; accepted: all, xyz, rxyz, x, y, z, ux, uy, uz, rx, ry, rz"
+                    )))
+                }
+            }
+        }
+        self.fixed[node] = f;
+        Ok(())
+    }
+
+    /// Add a lumped mass (kg) at a node.
+    pub fn add_mass(&mut self, node: usize, m: f64) -> Result<()> {
+        self.check_node("mass", node)?;
+        nonneg("mass", "mass", m)?;
+        self.mass[node] += m;
+        Ok(())
+    }
+
+    /// Add a nodal load fx fy fz mx my mz.
+    pub fn add_load(&mut self, node: usize, f: [f64; 6]) -> Result<()> {
+        self.check_node("load", node)?;
+        for (i, x) in f.iter().enumerate() {
+            self.load[node][i] += x;
+        }
+        Ok(())
+    }
+
+    /// Set gravity (m/s², downwards); self-weight then follows from the densities.
+    pub fn set_gravity(&mut self, g: f64) -> Result<()> {
+        self.gravity = nonneg("gravity", "g", g)?;
+        Ok(())
+    }
+
+    /// Total mass of the model (kg): members, cables and lumped masses.
+    pub fn total_mass(&self) -> f64 {
+        let mut m: f64 = self.mass.iter().sum();
+        for e in &self.elements {
+            m += self.element_mass_per_length(e) * self.length(e);
+        }
+        m
+    }
+
+    /// The length as built of an element.
+    pub fn length(&self, e: &ElementDef) -> f64 {
+        let [a, b] = e.nodes();
+        norm(&sub(&self.nodes[b], &self.nodes[a]))
+    }
+
+    /// Mass per unit length of an element (kg/m; 0 for springs).
+    pub fn element_mass_per_length(&self, e: &ElementDef) -> f64 {
+        match e {
+            ElementDef::Beam {
+                material, section, ..
+            } => {
+                let s = &self.sections[*section];
+                self.materials[*material].rho * s.a + s.extra_mass
+            }
+            ElementDef::Cable { stay, .. } => {
+                let s = &self.stays[*stay];
+                s.rho * s.area
+            }
+            ElementDef::Spring { .. } => 0.0,
+        }
+    }
+
+    /// Beam properties of element `e` (must be a beam).
+    pub fn beam_props(&self, material: usize, section: usize, l0: f64) -> beam::BeamProps {
+        let m = &self.materials[material];
+        let s = &self.sections[section];
+        beam::BeamProps {
+            ea: m.e * s.a,
+            eiy: m.e * s.iy,
+            eiz: m.e * s.iz,
+            gj: m.g() * s.j,
+            l0,
+        }
+    }
+}

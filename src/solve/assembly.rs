@@ -1,0 +1,500 @@
+//! Sparse assembly: the sparsity pattern and every element's scatter slots are computed
+//! once; numeric assembly of the tangent, the mass matrix and the resisting forces then
+//! only adds numbers into preallocated storage.
+//!
+//! Matrices are stored as the upper triangle in compressed sparse columns (what the
+//! symmetric factorisation reads). Elements contribute the symmetric part of their tangent.
+//! A rigid-link slave's DOFs are eliminated: `δu_s = δu_m + δθ_m × r`, `δθ_s = δθ_m`, with
+//! `r` the current (rotated) offset from the master, so an element at a slave node is
+//! transformed onto the master's equations (`Tᵀ K T`).
+
+use super::dofs::{DofMap, NodeDofs, NONE};
+use super::state::State;
+use crate::model::element::vec3::{mat_vec, M3};
+use crate::model::element::{beam, cable, spring};
+use crate::model::{ElementDef, Model};
+use crate::Result;
+use nalgebra::SMatrix;
+
+/// Force vector of one node: fx fy fz mx my mz.
+pub type NodeVec = [f64; 6];
+
+/// Where an element's local DOF goes.
+#[derive(Debug, Clone, Copy)]
+enum Local {
+    /// Straight to position `e` of the element's equation set (NONE: fixed or absent).
+    Direct(usize),
+    /// Direction `d` of the rigid-link slave `node`.
+    Slave { node: usize, d: usize },
+}
+
+/// Scatter information of one element.
+#[derive(Debug, Clone)]
+struct ElemMap {
+    /// Local DOFs (12 for beams, 6 for cables and springs).
+    local: Vec<Local>,
+    /// Range in `eqs` of its equation set (sorted).
+    eq_start: usize,
+    eq_len: usize,
+    /// Start in `slots` of its |E|×|E| slot table.
+    slot_start: usize,
+    has_slave: bool,
+}
+
+/// The assembler of one model: pattern and scatter maps, built once per analysis.
+#[derive(Debug, Clone)]
+pub struct Assembler {
+    /// The DOF map.
+    pub dofs: DofMap,
+    /// Column pointers of the upper-triangular CSC pattern.
+    pub col_ptr: Vec<usize>,
+    /// Row indices of the pattern (sorted in each column).
+    pub row_idx: Vec<usize>,
+    elems: Vec<ElemMap>,
+    /// Per node: slot table of its own DOF block (for nodal masses), as an element map.
+    node_maps: Vec<ElemMap>,
+    eqs: Vec<usize>,
+    slots: Vec<usize>,
+}
+
+/// The local DOF count of an element: 12 for a beam, 6 otherwise.
+fn local_len(e: &ElementDef) -> usize {
+    match e {
+        ElementDef::Beam { .. } => 12,
+        _ => 6,
+    }
+}
+
+impl Assembler {
+    /// Build the DOF map, the pattern and the scatter maps of `model`.
+    pub fn new(model: &Model) -> Result<Self> {
+        let dofs = DofMap::new(model)?;
+        let mut eqs = Vec::new();
+        let mut raw: Vec<(Vec<Local>, Vec<usize>, bool)> = Vec::new();
+        let node_local = |n: usize, nd: usize, out: &mut Vec<Local>, set: &mut Vec<usize>| -> bool {
+            match dofs.nodes[n] {
+                NodeDofs::Own(eq) => {
+                    for &q in eq.iter().take(nd) {
+                        if q != NONE {
+                            set.push(q);
+                        }
+                        out.push(Local::Direct(q));
+                    }
+                    false
+                }
+                NodeDofs::Slave { master, .. } => {
+                    if let NodeDofs::Own(eq) = dofs.nodes[master] {
+                        set.extend(eq.iter().copied().filter(|&q| q != NONE));
+                    }
+                    for d in 0..nd {
+                        out.push(Local::Slave { node: n, d });
+                    }
+                    true
+                }
+            }
+        };
+        for e in &model.elements {
+            let nd = if local_len(e) == 12 { 6 } else { 3 };
+            let mut local = Vec::with_capacity(12);
+            let mut set = Vec::with_capacity(24);
+            let mut slave = false;
+            for n in e.nodes() {
+                slave |= node_local(n, nd, &mut local, &mut set);
+            }
+            raw.push((local, set, slave));
+        }
+        let mut node_raw = Vec::with_capacity(model.nodes.len());
+        for n in 0..model.nodes.len() {
+            let mut local = Vec::with_capacity(6);
+            let mut set = Vec::with_capacity(6);
+            let slave = node_local(n, dofs.ndof(n), &mut local, &mut set);
+            node_raw.push((local, set, slave));
+        }
+        // Pattern: every pair of equations that share an element (upper triangle).
+        let neq = dofs.neq;
+        let mut cols: Vec<Vec<usize>> = vec![Vec::new(); neq];
+        for (i, c) in cols.iter_mut().enumerate() {
+            c.push(i);
+        }
+        for (_, set, _) in raw.iter_mut().chain(node_raw.iter_mut()) {
+            set.sort_unstable();
+            set.dedup();
+            for (a, &qa) in set.iter().enumerate() {
+                for &qb in &set[a..] {
+                    cols[qb].push(qa);
+                }
+            }
+        }
+        let mut col_ptr = Vec::with_capacity(neq + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for c in cols.iter_mut() {
+            c.sort_unstable();
+            c.dedup();
+            row_idx.extend_from_slice(c);
+            col_ptr.push(row_idx.len());
+        }
+        drop(cols);
+        let mut slots = Vec::new();
+        let mut make = |(local, set, has_slave): (Vec<Local>, Vec<usize>, bool)| -> ElemMap {
+            let eq_start = eqs.len();
+            let slot_start = slots.len();
+            for &qa in &set {
+                for &qb in &set {
+                    if qa <= qb {
+                        let col = &row_idx[col_ptr[qb]..col_ptr[qb + 1]];
+                        let k = col.binary_search(&qa).expect("pattern holds the pair");
+                        slots.push(col_ptr[qb] + k);
+                    } else {
+                        slots.push(NONE);
+                    }
+                }
+            }
+            let local = local
+                .into_iter()
+                .map(|l| match l {
+                    Local::Direct(q) if q != NONE => {
+                        Local::Direct(set.binary_search(&q).expect("in set"))
+                    }
+                    other => other,
+                })
+                .collect();
+            let eq_len = set.len();
+            eqs.extend_from_slice(&set);
+            ElemMap {
+                local,
+                eq_start,
+                eq_len,
+                slot_start,
+                has_slave,
+            }
+        };
+        let elems = raw.into_iter().map(&mut make).collect();
+        let node_maps = node_raw.into_iter().map(&mut make).collect();
+        Ok(Assembler {
+            dofs,
+            col_ptr,
+            row_idx,
+            elems,
+            node_maps,
+            eqs,
+            slots,
+        })
+    }
+
+    /// Number of equations.
+    pub fn neq(&self) -> usize {
+        self.dofs.neq
+    }
+
+    /// Number of stored (upper-triangle) entries.
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// Slot of the diagonal entry of equation `q`.
+    pub fn diag_slot(&self, q: usize) -> usize {
+        // The diagonal is the last stored row of an upper-triangular column.
+        self.col_ptr[q + 1] - 1
+    }
+
+    /// Fill `t` (local DOF × equation-set position) for an element touching a slave node.
+    fn transformation(&self, map: &ElemMap, state: &State, t: &mut [[f64; 24]; 12]) {
+        let set = &self.eqs[map.eq_start..map.eq_start + map.eq_len];
+        for (i, l) in map.local.iter().enumerate() {
+            t[i][..map.eq_len].fill(0.0);
+            match *l {
+                Local::Direct(p) => {
+                    if p != NONE {
+                        t[i][p] = 1.0;
+                    }
+                }
+                Local::Slave { node, d } => {
+                    let NodeDofs::Slave { master, offset } = self.dofs.nodes[node] else {
+                        continue;
+                    };
+                    let NodeDofs::Own(meq) = self.dofs.nodes[master] else {
+                        continue;
+                    };
+                    let mut put = |dir: usize, c: f64| {
+                        let q = meq[dir];
+                        if q != NONE {
+                            if let Ok(p) = set.binary_search(&q) {
+                                t[i][p] += c;
+                            }
+                        }
+                    };
+                    put(d, 1.0);
+                    if d < 3 {
+                        // δu_s = δu_m + δw_m × r:  (δw × r)_d = δw_{d+1} r_{d+2} − δw_{d+2} r_{d+1}.
+                        let r = rotated_offset(&state.rot[master], &offset);
+                        let (e1, e2) = ((d + 1) % 3, (d + 2) % 3);
+                        put(3 + e1, r[e2]);
+                        put(3 + e2, -r[e1]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Add the `n×n` local matrix `k` of the element (or node) described by `map` into the
+    /// upper-triangular `values`.
+    fn scatter(
+        &self,
+        map: &ElemMap,
+        state: &State,
+        k: &SMatrix<f64, 12, 12>,
+        values: &mut [f64],
+    ) {
+        let n = map.local.len();
+        let len = map.eq_len;
+        let slots = &self.slots[map.slot_start..map.slot_start + len * len];
+        if !map.has_slave {
+            for i in 0..n {
+                let Local::Direct(a) = map.local[i] else { continue };
+                if a == NONE {
+                    continue;
+                }
+                for j in 0..n {
+                    let Local::Direct(b) = map.local[j] else { continue };
+                    if b == NONE {
+                        continue;
+                    }
+                    let s = slots[a * len + b];
+                    if s != NONE {
+                        values[s] += k[(i, j)];
+                    }
+                }
+            }
+            return;
+        }
+        let mut t = [[0.0; 24]; 12];
+        self.transformation(map, state, &mut t);
+        // kt = Tᵀ K T, accumulated column by column of T.
+        let mut kt_col = [0.0; 12];
+        for b in 0..len {
+            for (i, kc) in kt_col.iter_mut().enumerate().take(n) {
+                *kc = (0..n).map(|j| k[(i, j)] * t[j][b]).sum();
+            }
+            for a in 0..=b {
+                let s = slots[a * len + b];
+                if s == NONE {
+                    continue;
+                }
+                let v: f64 = (0..n).map(|i| t[i][a] * kt_col[i]).sum();
+                values[s] += v;
+            }
+        }
+    }
+
+    /// Add the local force `f` of the element with nodes `nodes` into node space.
+    fn add_force(&self, e: &ElementDef, f: &[f64; 12], fnode: &mut [NodeVec]) {
+        let nd = if local_len(e) == 12 { 6 } else { 3 };
+        for (k, n) in e.nodes().into_iter().enumerate() {
+            for d in 0..nd {
+                fnode[n][d] += f[k * nd + d];
+            }
+        }
+    }
+
+    /// Assemble the resisting forces in node space (`fnode`, every node, six components)
+    /// and, if `values` is given, the tangent stiffness (upper triangle, zeroed first).
+    pub fn resisting(
+        &self,
+        model: &Model,
+        state: &State,
+        fnode: &mut [NodeVec],
+        mut values: Option<&mut [f64]>,
+    ) {
+        fnode.fill([0.0; 6]);
+        if let Some(v) = values.as_deref_mut() {
+            v.fill(0.0);
+        }
+        let mut f = [0.0; 12];
+        let mut k = SMatrix::<f64, 12, 12>::zeros();
+        for (id, e) in model.elements.iter().enumerate() {
+            f.fill(0.0);
+            let want_k = values.is_some();
+            element_response(model, state, id, &mut f, want_k.then_some(&mut k));
+            self.add_force(e, &f, fnode);
+            if let Some(v) = values.as_deref_mut() {
+                self.scatter(&self.elems[id], state, &k, v);
+            }
+        }
+    }
+
+    /// Assemble the mass matrix (upper triangle, zeroed first): consistent beam mass, lumped
+    /// cable mass (Eq. 10 of the paper) and nodal masses.
+    pub fn mass(&self, model: &Model, state: &State, values: &mut [f64]) {
+        values.fill(0.0);
+        let mut m = SMatrix::<f64, 12, 12>::zeros();
+        for (id, e) in model.elements.iter().enumerate() {
+            m.fill(0.0);
+            let mu = model.element_mass_per_length(e);
+            let l = model.length(e);
+            match e {
+                ElementDef::Beam {
+                    nodes: [a, b],
+                    material,
+                    section,
+                    frame,
+                } => {
+                    let rho = model.materials[*material].rho;
+                    let s = &model.sections[*section];
+                    let g = beam::BeamGeom {
+                        x1: model.nodes[*a],
+                        x2: model.nodes[*b],
+                        r0: *frame,
+                    };
+                    // Non-structural mass adds translational inertia only.
+                    m = beam::mass_matrix(&g, l, mu, rho * s.iy, rho * s.iz, rho * s.ip);
+                }
+                ElementDef::Cable { .. } => {
+                    for i in 0..6 {
+                        m[(i, i)] = mu * l / 2.0;
+                    }
+                }
+                ElementDef::Spring { .. } => continue,
+            }
+            self.scatter(&self.elems[id], state, &m, values);
+        }
+        for (n, &mn) in model.mass.iter().enumerate() {
+            if mn == 0.0 {
+                continue;
+            }
+            m.fill(0.0);
+            for i in 0..3 {
+                m[(i, i)] = mn;
+            }
+            self.scatter(&self.node_maps[n], state, &m, values);
+        }
+    }
+
+    /// Transfer node-space forces of rigid-link slaves to their masters
+    /// (`F_m += F_s`, `M_m += r × F_s + M_s`) and gather the equation vector.
+    pub fn gather(&self, state: &State, fnode: &mut [NodeVec], out: &mut [f64]) {
+        for (n, nd) in self.dofs.nodes.iter().enumerate() {
+            if let NodeDofs::Slave { master, offset } = *nd {
+                let f = fnode[n];
+                let r = rotated_offset(&state.rot[master], &offset);
+                let m = [
+                    r[1] * f[2] - r[2] * f[1],
+                    r[2] * f[0] - r[0] * f[2],
+                    r[0] * f[1] - r[1] * f[0],
+                ];
+                for i in 0..3 {
+                    fnode[master][i] += f[i];
+                    fnode[master][3 + i] += m[i] + f[3 + i];
+                }
+                fnode[n] = [0.0; 6];
+            }
+        }
+        out.fill(0.0);
+        for (q, &(n, d)) in self.dofs.eq_dof.iter().enumerate() {
+            out[q] = fnode[n][d];
+        }
+    }
+
+    /// Apply an equation-space increment `dx` to `state`: translations add, rotations
+    /// compose (R ← exp(S(Δθ))·R); slaves follow their masters exactly.
+    pub fn update(&self, state: &mut State, dx: &[f64]) {
+        for (n, nd) in self.dofs.nodes.iter().enumerate() {
+            if let NodeDofs::Own(eq) = nd {
+                let get = |d: usize| if eq[d] == NONE { 0.0 } else { dx[eq[d]] };
+                for d in 0..3 {
+                    state.u[n][d] += get(d);
+                }
+                if self.dofs.rotational[n] {
+                    let w = [get(3), get(4), get(5)];
+                    if w != [0.0; 3] {
+                        state.spin(n, &w);
+                    }
+                }
+            }
+        }
+        self.follow_masters(state);
+    }
+
+    /// Place every rigid-link slave where its master puts it: `u_s = u_m + (R_m − I)·r0`.
+    pub fn follow_masters(&self, state: &mut State) {
+        for (n, nd) in self.dofs.nodes.iter().enumerate() {
+            if let NodeDofs::Slave { master, offset } = *nd {
+                let r = rotated_offset(&state.rot[master], &offset);
+                for d in 0..3 {
+                    state.u[n][d] = state.u[master][d] + r[d] - offset[d];
+                }
+                state.rot[n] = state.rot[master];
+            }
+        }
+    }
+}
+
+/// The resisting force (local DOFs) of element `id` at `state`, and optionally its tangent
+/// (symmetric part), written into `f` and `k` (leading `n×n` block used).
+pub fn element_response(
+    model: &Model,
+    state: &State,
+    id: usize,
+    f: &mut [f64; 12],
+    k: Option<&mut SMatrix<f64, 12, 12>>,
+) {
+    let e = &model.elements[id];
+    match e {
+        ElementDef::Beam {
+            nodes: [a, b],
+            material,
+            section,
+            frame,
+        } => {
+            let l0 = model.length(e);
+            let p = model.beam_props(*material, *section, l0);
+            let g = beam::BeamGeom {
+                x1: model.nodes[*a],
+                x2: model.nodes[*b],
+                r0: *frame,
+            };
+            let t = beam::BeamTrial {
+                u1: state.u[*a],
+                u2: state.u[*b],
+                rot1: &state.rot[*a],
+                rot2: &state.rot[*b],
+            };
+            *f = beam::resisting_force(&p, &g, &t).0;
+            if let Some(k) = k {
+                let kt = beam::tangent(&p, &g, &t);
+                *k = (kt + kt.transpose()) * 0.5;
+            }
+        }
+        ElementDef::Cable { nodes: [a, b], stay } => {
+            let l0 = model.length(e);
+            let p = model.stays[*stay].props(l0);
+            let c = &state.cable[id];
+            let (x1, x2) = (state.position(model, *a), state.position(model, *b));
+            let (fc, _) = cable::resisting_force(&p, c, &x1, &x2);
+            f[..6].copy_from_slice(&fc);
+            if let Some(k) = k {
+                let kc = cable::tangent(&p, c, &x1, &x2);
+                k.fill(0.0);
+                k.fixed_view_mut::<6, 6>(0, 0).copy_from(&kc);
+            }
+        }
+        ElementDef::Spring {
+            nodes: [a, b],
+            k: ks,
+            ..
+        } => {
+            let fs = spring::resisting_force(ks, &state.u[*a], &state.u[*b]);
+            f[..6].copy_from_slice(&fs);
+            if let Some(k) = k {
+                k.fill(0.0);
+                k.fixed_view_mut::<6, 6>(0, 0)
+                    .copy_from(&spring::matrix(ks));
+            }
+        }
+    }
+}
+
+/// Rotate a slave's offset with its master: `R_m · (x_s − x_m)`.
+pub fn rotated_offset(rot: &M3<f64>, offset: &[f64; 3]) -> [f64; 3] {
+    mat_vec(rot, offset)
+}

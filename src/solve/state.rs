@@ -1,0 +1,97 @@
+//! The solution state of a model: nodal displacements and rotations, and the committed
+//! state of the cable elements. Kept apart from the model and serialisable, so a run can be
+//! checkpointed and resumed.
+
+use crate::model::element::cable::CableCommit;
+use crate::model::element::vec3::{exp_so3, mat_mul, M3, IDENTITY};
+use crate::model::{ElementDef, Model};
+use serde::{Deserialize, Serialize};
+
+/// Displacements, rotations and committed element states.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// Translation of every node (m).
+    pub u: Vec<[f64; 3]>,
+    /// Rotation matrix of every node (identity for nodes without rotations).
+    pub rot: Vec<M3<f64>>,
+    /// Committed state of each element that has one (cable segments), by element id.
+    pub cable: Vec<CableCommit>,
+}
+
+impl State {
+    /// The undeformed state of `model`, with every cable at its initial force P0.
+    pub fn undeformed(model: &Model) -> Self {
+        let n = model.nodes.len();
+        let cable = model
+            .elements
+            .iter()
+            .map(|e| match e {
+                ElementDef::Cable { stay, .. } => CableCommit {
+                    force: model.stays[*stay].tension,
+                    length: model.length(e),
+                    modulus: model.initial_modulus(*stay),
+                },
+                _ => CableCommit {
+                    force: 0.0,
+                    length: 0.0,
+                    modulus: 0.0,
+                },
+            })
+            .collect();
+        State {
+            u: vec![[0.0; 3]; n],
+            rot: vec![IDENTITY; n],
+            cable,
+        }
+    }
+
+    /// Bring a state made for a smaller model up to `model` (nodes and elements added since
+    /// start undeformed).
+    pub fn extend_to(&mut self, model: &Model) {
+        let fresh = State::undeformed(model);
+        self.u.extend_from_slice(&fresh.u[self.u.len()..]);
+        self.rot.extend_from_slice(&fresh.rot[self.rot.len()..]);
+        self.cable.extend_from_slice(&fresh.cable[self.cable.len()..]);
+    }
+
+    /// Current position of node `i`.
+    pub fn position(&self, model: &Model, i: usize) -> [f64; 3] {
+        let x = model.nodes[i];
+        let u = self.u[i];
+        [x[0] + u[0], x[1] + u[1], x[2] + u[2]]
+    }
+
+    /// Apply the spin increment `w` to node `i`'s rotation: R ← exp(S(w))·R.
+    pub fn spin(&mut self, i: usize, w: &[f64; 3]) {
+        self.rot[i] = mat_mul(&exp_so3(w), &self.rot[i]);
+    }
+
+    /// The rotation vector of node `i` (log of its rotation matrix), for reports.
+    pub fn rotation_vector(&self, i: usize) -> [f64; 3] {
+        let r = &self.rot[i];
+        let c = ((r[0][0] + r[1][1] + r[2][2] - 1.0) / 2.0).clamp(-1.0, 1.0);
+        let a = [
+            (r[2][1] - r[1][2]) / 2.0,
+            (r[0][2] - r[2][0]) / 2.0,
+            (r[1][0] - r[0][1]) / 2.0,
+        ];
+        let s = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        let phi = s.atan2(c);
+        if s < 1e-12 {
+            return a;
+        }
+        if phi > std::f64::consts::PI - 1e-6 {
+            // Near a half turn the axis comes from the symmetric part.
+            let d = [r[0][0], r[1][1], r[2][2]];
+            let k = (0..3).max_by(|&i, &j| d[i].total_cmp(&d[j])).unwrap_or(0);
+            let mut axis = [0.0; 3];
+            for (j, ax) in axis.iter_mut().enumerate() {
+                *ax = (r[j][k] + r[k][j]) / 2.0;
+            }
+            axis[k] = ((d[k] + 1.0) / 2.0).max(0.0).sqrt();
+            let n = (axis[0].powi(2) + axis[1].powi(2) + axis[2].powi(2)).sqrt();
+            return [phi * axis[0] / n, phi * axis[1] / n, phi * axis[2] / n];
+        }
+        [phi * a[0] / s, phi * a[1] / s, phi * a[2] / s]
+    }
+}
