@@ -26,6 +26,19 @@ pub struct Material {
 }
 
 impl Material {
+    /// Check the constants: e > 0, rho >= 0, −1 < nu < 0.5.
+    pub fn check(&self) -> Result<()> {
+        positive("material", "e", self.e)?;
+        nonneg("material", "rho", self.rho)?;
+        if !(self.nu > -1.0 && self.nu < 0.5) {
+            return Err(Error::input(format!(
+                "material: 'nu' must lie in (-1, 0.5), got {}",
+                self.nu
+            )));
+        }
+        Ok(())
+    }
+
     /// Shear modulus E / (2(1 + ν)).
     pub fn g(&self) -> f64 {
         self.e / (2.0 * (1.0 + self.nu))
@@ -48,6 +61,30 @@ pub struct Section {
     pub ip: f64,
     /// Non-structural mass carried along the member (kg/m): ballast, track, equipment.
     pub extra_mass: f64,
+}
+
+impl Section {
+    /// Check the constants: a, iy, iz, j, ip > 0 and extra_mass >= 0.
+    pub fn check(&self) -> Result<()> {
+        positive("section", "a", self.a)?;
+        positive("section", "iy", self.iy)?;
+        positive("section", "iz", self.iz)?;
+        positive("section", "j", self.j)?;
+        positive("section", "ip", self.ip)?;
+        nonneg("section", "extra_mass", self.extra_mass)?;
+        Ok(())
+    }
+}
+
+/// Find `x` in `list` or append it; returns its index.
+fn intern<T: PartialEq + Copy>(list: &mut Vec<T>, x: T) -> usize {
+    match list.iter().position(|y| *y == x) {
+        Some(i) => i,
+        None => {
+            list.push(x);
+            list.len() - 1
+        }
+    }
 }
 
 /// One element of the model.
@@ -225,30 +262,16 @@ impl Model {
         Ok(self.nodes.len() - 1)
     }
 
-    /// Add a material; returns its id.
+    /// Add a material (or find an identical one); returns its id.
     pub fn add_material(&mut self, m: Material) -> Result<usize> {
-        positive("material", "e", m.e)?;
-        nonneg("material", "rho", m.rho)?;
-        if !(m.nu > -1.0 && m.nu < 0.5) {
-            return Err(Error::input(format!(
-                "material: 'nu' must lie in (-1, 0.5), got {}",
-                m.nu
-            )));
-        }
-        self.materials.push(m);
-        Ok(self.materials.len() - 1)
+        m.check()?;
+        Ok(intern(&mut self.materials, m))
     }
 
-    /// Add a section; returns its id.
+    /// Add a section (or find an identical one); returns its id.
     pub fn add_section(&mut self, s: Section) -> Result<usize> {
-        positive("section", "a", s.a)?;
-        positive("section", "iy", s.iy)?;
-        positive("section", "iz", s.iz)?;
-        positive("section", "j", s.j)?;
-        positive("section", "ip", s.ip)?;
-        nonneg("section", "extra_mass", s.extra_mass)?;
-        self.sections.push(s);
-        Ok(self.sections.len() - 1)
+        s.check()?;
+        Ok(intern(&mut self.sections, s))
     }
 
     fn two_nodes(&self, ctx: &str, a: usize, b: usize) -> Result<f64> {

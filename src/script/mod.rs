@@ -5,6 +5,7 @@
 //! next to the registration, so that `help("name")`, `stayrail doc` and the test that runs
 //! every example all read the same list.
 
+pub mod model_api;
 pub mod opts;
 pub mod run;
 
@@ -169,7 +170,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
-    let _ = api;
+    model_api::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

@@ -469,11 +469,11 @@ pub fn element_response(
             let l0 = model.length(e);
             let p = model.stays[*stay].props(l0);
             let c = &state.cable[id];
-            let (x1, x2) = (state.position(model, *a), state.position(model, *b));
-            let (fc, _) = cable::resisting_force(&p, c, &x1, &x2);
+            let (d0, du) = state.chord(model, *a, *b);
+            let (fc, _) = cable::resisting_force(&p, c, &d0, &du);
             f[..6].copy_from_slice(&fc);
             if let Some(k) = k {
-                let kc = cable::tangent(&p, c, &x1, &x2);
+                let kc = cable::tangent(&p, c, &d0, &du);
                 k.fill(0.0);
                 k.fixed_view_mut::<6, 6>(0, 0).copy_from(&kc);
             }

@@ -28,12 +28,12 @@ impl State {
             .map(|e| match e {
                 ElementDef::Cable { stay, .. } => CableCommit {
                     force: model.stays[*stay].tension,
-                    length: model.length(e),
+                    elongation: 0.0,
                     modulus: model.initial_modulus(*stay),
                 },
                 _ => CableCommit {
                     force: 0.0,
-                    length: 0.0,
+                    elongation: 0.0,
                     modulus: 0.0,
                 },
             })
@@ -52,6 +52,16 @@ impl State {
         self.u.extend_from_slice(&fresh.u[self.u.len()..]);
         self.rot.extend_from_slice(&fresh.rot[self.rot.len()..]);
         self.cable.extend_from_slice(&fresh.cable[self.cable.len()..]);
+    }
+
+    /// Chord as built and end-displacement difference of the element between `a` and `b`.
+    pub fn chord(&self, model: &Model, a: usize, b: usize) -> ([f64; 3], [f64; 3]) {
+        let (xa, xb) = (model.nodes[a], model.nodes[b]);
+        let (ua, ub) = (self.u[a], self.u[b]);
+        (
+            [xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]],
+            [ub[0] - ua[0], ub[1] - ua[1], ub[2] - ua[2]],
+        )
     }
 
     /// Current position of node `i`.

@@ -128,10 +128,10 @@ pub fn model_size(model: &Model) -> f64 {
 pub fn commit_cables(model: &Model, state: &mut State) {
     for (id, e) in model.elements.iter().enumerate() {
         if let ElementDef::Cable { nodes: [a, b], stay } = e {
-            let (x1, x2) = (state.position(model, *a), state.position(model, *b));
-            let l = norm(&sub(&x2, &x1));
+            let (d0, du) = state.chord(model, *a, *b);
+            let (_, elongation) = cable::length_and_elongation(&d0, &du);
             let p = model.stays[*stay].props(model.length(e));
-            let force = cable::basic_force(&p, &state.cable[id], l);
+            let force = cable::basic_force(&p, &state.cable[id], elongation);
             let modulus = if model.stays[*stay].oecs {
                 model.ernst(*stay, *a, *b, force)
             } else {
@@ -139,7 +139,7 @@ pub fn commit_cables(model: &Model, state: &mut State) {
             };
             state.cable[id] = cable::CableCommit {
                 force,
-                length: l,
+                elongation,
                 modulus,
             };
         }

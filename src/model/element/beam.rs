@@ -128,7 +128,9 @@ fn force_generic<T: Real>(
     let rg1 = mat_mul_f(rn1, &g.r0);
     let rg2 = mat_mul_f(rn2, &g.r0);
     // Corotated frame.
-    let x21 = add(&sub(&lift(&g.x2), &lift(&g.x1)), &sub(&u2, &u1));
+    let d0 = lift::<T>(&sub(&g.x2, &g.x1));
+    let du = sub(&u2, &u1);
+    let x21 = add(&d0, &du);
     let ln = norm(&x21);
     let r1 = scale(ln.recip(), &x21);
     let q1 = col(&rg1, 1);
@@ -160,7 +162,8 @@ fn force_generic<T: Real>(
     let (th2, rb2, a2, c2, dc2) = local_rot(&rg2);
     // Local law.
     let l0 = p.l0;
-    let ubar = ln - l0;
+    // ū = ln − l0 without cancellation: (ln² − l0²)/(ln + l0) = (2 d0·Δu + Δu·Δu)/(ln + l0).
+    let ubar = (dot(&d0, &du) * 2.0 + dot(&du, &du)) / (ln + l0);
     let arch = |a: T, b: T| (a * a * 2.0 - a * b + b * b * 2.0) * (l0 / 30.0);
     let strain = ubar + arch(th1[1], th2[1]) + arch(th1[2], th2[2]);
     let axial = strain * (p.ea / l0);

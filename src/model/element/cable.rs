@@ -2,7 +2,9 @@
 //! truss with translational DOFs only.
 //!
 //! Basic force (Eq. 7–8): `P = P_c + (E·A/L0)·(L − L_c)`, where `P_c` and `L_c` are the force
-//! and length at the last committed state and `L0` the length as built. With a constant
+//! and length at the last committed state and `L0` the length as built. Lengths enter as
+//! elongations from `L0`, computed without cancellation from the chord as built and the
+//! end displacements, so that small strains of long, stiff stays keep their precision. With a constant
 //! modulus this is path-independent, `P = P0 + (E·A/L0)(L − L0)`; for a one-element stay
 //! (OECS) `E` is Ernst's equivalent modulus re-evaluated at each commit from the committed
 //! stress, which makes the law incremental, as in the paper.
@@ -28,21 +30,29 @@ pub struct CableProps {
     pub slack: bool,
 }
 
-/// The committed state of a cable element: its force, length, and the modulus in force for
-/// the next increment (E, or Ernst's modulus for a one-element stay).
+/// The committed state of a cable element: its force, elongation, and the modulus in force
+/// for the next increment (E, or Ernst's modulus for a one-element stay).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CableCommit {
     /// Committed basic force P_c (N, tension positive).
     pub force: f64,
-    /// Committed length L_c (m).
-    pub length: f64,
+    /// Committed elongation L_c − L0 (m).
+    pub elongation: f64,
     /// Modulus for the next increment (Pa).
     pub modulus: f64,
 }
 
-/// The basic force at current length `l` from the committed state.
-pub fn basic_force(p: &CableProps, c: &CableCommit, l: f64) -> f64 {
-    let f = c.force + c.modulus * p.area / p.l0 * (l - c.length);
+/// Current length and elongation `L − L0` of a segment with chord `d0` as built and end
+/// displacement difference `du = u2 − u1`: `(2 d0·du + du·du)/(L + L0)`, free of cancellation.
+pub fn length_and_elongation(d0: &V3<f64>, du: &V3<f64>) -> (f64, f64) {
+    let l0 = norm(d0);
+    let l = norm(&add(d0, du));
+    (l, (2.0 * dot(d0, du) + dot(du, du)) / (l + l0))
+}
+
+/// The basic force at elongation `e = L − L0` from the committed state.
+pub fn basic_force(p: &CableProps, c: &CableCommit, e: f64) -> f64 {
+    let f = c.force + c.modulus * p.area / p.l0 * (e - c.elongation);
     if p.slack && f < 0.0 {
         0.0
     } else {
@@ -50,12 +60,12 @@ pub fn basic_force(p: &CableProps, c: &CableCommit, l: f64) -> f64 {
     }
 }
 
-/// Resisting force (node 1 then node 2, global) at positions `x1`, `x2`, and the force P.
-pub fn resisting_force(p: &CableProps, c: &CableCommit, x1: &V3<f64>, x2: &V3<f64>) -> ([f64; 6], f64) {
-    let d = sub(x2, x1);
-    let l = norm(&d);
-    let n = scale(1.0 / l, &d);
-    let force = basic_force(p, c, l);
+/// Resisting force (node 1 then node 2, global) for chord `d0` as built and end
+/// displacement difference `du`, and the force P.
+pub fn resisting_force(p: &CableProps, c: &CableCommit, d0: &V3<f64>, du: &V3<f64>) -> ([f64; 6], f64) {
+    let (l, e) = length_and_elongation(d0, du);
+    let n = scale(1.0 / l, &add(d0, du));
+    let force = basic_force(p, c, e);
     let mut f = [0.0; 6];
     for i in 0..3 {
         f[i] = -force * n[i];
@@ -64,12 +74,12 @@ pub fn resisting_force(p: &CableProps, c: &CableCommit, x1: &V3<f64>, x2: &V3<f6
     (f, force)
 }
 
-/// Tangent stiffness (6×6) at positions `x1`, `x2` (Eq. 9 of the paper).
-pub fn tangent(p: &CableProps, c: &CableCommit, x1: &V3<f64>, x2: &V3<f64>) -> SMatrix<f64, 6, 6> {
-    let d = sub(x2, x1);
-    let l = norm(&d);
-    let n = scale(1.0 / l, &d);
-    let force = basic_force(p, c, l);
+/// Tangent stiffness (6×6) for chord `d0` and displacement difference `du` (Eq. 9 of the
+/// paper).
+pub fn tangent(p: &CableProps, c: &CableCommit, d0: &V3<f64>, du: &V3<f64>) -> SMatrix<f64, 6, 6> {
+    let (l, e) = length_and_elongation(d0, du);
+    let n = scale(1.0 / l, &add(d0, du));
+    let force = basic_force(p, c, e);
     let mut k = SMatrix::<f64, 6, 6>::zeros();
     if p.slack && force <= 0.0 {
         return k;
@@ -115,19 +125,21 @@ mod tests {
         };
         let c = CableCommit {
             force: 3.0e6,
-            length: 10.0,
+            elongation: 0.0,
             modulus: p.e,
         };
-        let x1 = [0.1, 0.2, -0.1];
-        let x2 = [8.0, 1.0, 5.9];
-        let k = tangent(&p, &c, &x1, &x2);
+        // As built from (0,0,0) to (6,0,8) (L0 = 10); displaced ends.
+        let d0 = [6.0, 0.0, 8.0];
+        let u1 = [0.1, 0.2, -0.1];
+        let u2 = [0.3, 0.1, -0.05];
+        let k = tangent(&p, &c, &d0, &sub(&u2, &u1));
         let h = 1e-6;
         for j in 0..6 {
-            let mut a = [x1, x2];
+            let mut a = [u1, u2];
             a[j / 3][j % 3] += h;
-            let fp = resisting_force(&p, &c, &a[0], &a[1]).0;
+            let fp = resisting_force(&p, &c, &d0, &sub(&a[1], &a[0])).0;
             a[j / 3][j % 3] -= 2.0 * h;
-            let fm = resisting_force(&p, &c, &a[0], &a[1]).0;
+            let fm = resisting_force(&p, &c, &d0, &sub(&a[1], &a[0])).0;
             for i in 0..6 {
                 let kn = (fp[i] - fm[i]) / (2.0 * h);
                 assert!((kn - k[(i, j)]).abs() <= 1e-5 * k.norm(), "{i},{j}");
@@ -146,19 +158,23 @@ mod tests {
         };
         let c = CableCommit {
             force: 1e6,
-            length: 5.0,
+            elongation: 0.0,
             modulus: p.e,
         };
-        let (x1, x2) = ([0.0, 0.0, 0.0], [3.0, 0.0, 4.001]);
-        let (f, t) = resisting_force(&p, &c, &x1, &x2);
-        let (fr, tr) = resisting_force(&p, &c, &x2, &x1);
-        assert_eq!(t, tr);
+        // As built (0,0,0)–(3,0,4); node 2 moved up by 1 mm.
+        let d0 = [3.0, 0.0, 4.0];
+        let du = [0.0, 0.0, 0.001];
+        let (f, t) = resisting_force(&p, &c, &d0, &du);
+        let (fr, tr) = resisting_force(&p, &c, &scale(-1.0, &d0), &scale(-1.0, &du));
+        assert!((t - tr).abs() < 1e-12 * t);
         for i in 0..3 {
             assert!((f[i] - fr[3 + i]).abs() < 1e-9 * t);
         }
+        // Rigid rotation Q: positions x' = Q x, so d0 and d0 + du both rotate.
         let q = exp_so3(&[0.3, 1.2, -0.4]);
-        let (_, tq) = resisting_force(&p, &c, &mat_vec(&q, &x1), &mat_vec(&q, &x2));
-        assert!((tq - t).abs() < 1e-9 * t);
+        let d1 = mat_vec(&q, &add(&d0, &du));
+        let (_, tq) = resisting_force(&p, &c, &d0, &sub(&d1, &d0));
+        assert!((tq - t).abs() < 1e-9 * t, "{tq} vs {t}");
     }
 
     /// Requirement: a slack cable carries no compression.
@@ -172,10 +188,10 @@ mod tests {
         };
         let c = CableCommit {
             force: 0.0,
-            length: 5.0,
+            elongation: 0.0,
             modulus: p.e,
         };
-        let (f, t) = resisting_force(&p, &c, &[0.0; 3], &[4.9, 0.0, 0.0]);
+        let (f, t) = resisting_force(&p, &c, &[5.0, 0.0, 0.0], &[-0.1, 0.0, 0.0]);
         assert_eq!(t, 0.0);
         assert!(f.iter().all(|x| *x == 0.0));
     }

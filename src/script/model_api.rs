@@ -1,0 +1,577 @@
+//! Script names of the model and its static solution (DESIGN.md section 4): `model`,
+//! `material`, `section`, `m.node`, `m.fix`, `m.beam`, `m.cable`, `m.spring`, `m.rigid`,
+//! `m.mass`, `m.load`, `m.gravity`, `m.coords`, `m.cable_nodes`, `m.statics`, `st.disp`,
+//! `st.reaction`, `m.tension`, `m.shape`.
+
+use super::opts::{finite, index, indices, to_array, vec_n, Opts};
+use super::{doc, Api, Doc, OrRhai, Rr};
+use crate::model::cable::StaySpec;
+use crate::model::element::cable;
+use crate::model::{Material, Model, Section};
+use crate::solve::assembly::NodeVec;
+use crate::solve::shape::{find_shape, ShapeOptions};
+use crate::solve::statics::{StaticSolver, StaticsOptions, StaticsReport};
+use crate::solve::State;
+use crate::{Error, Result};
+use rhai::{Array, Dynamic, Map};
+use std::sync::{Arc, RwLock, RwLockReadGuard, RwLockWriteGuard};
+
+/// A model and its current (reference) state, shared by every script handle to it.
+#[derive(Debug)]
+pub struct Session {
+    /// The model.
+    pub model: Model,
+    /// The current state: undeformed until a static solution makes it the reference.
+    pub state: State,
+}
+
+/// The script handle of a model (`let m = model();`).
+#[derive(Debug, Clone)]
+pub struct ModelRef(pub Arc<RwLock<Session>>);
+
+impl ModelRef {
+    /// A new empty model.
+    pub fn new() -> Self {
+        let model = Model::new();
+        let state = State::undeformed(&model);
+        ModelRef(Arc::new(RwLock::new(Session { model, state })))
+    }
+
+    /// Read access.
+    pub fn read(&self) -> RwLockReadGuard<'_, Session> {
+        self.0.read().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Write access.
+    pub fn write(&self) -> RwLockWriteGuard<'_, Session> {
+        self.0.write().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+impl Default for ModelRef {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The result of `m.statics(...)`: the converged state, the reactions and the counters.
+#[derive(Debug, Clone)]
+pub struct StaticsResult {
+    state: Arc<State>,
+    reactions: Arc<Vec<NodeVec>>,
+    report: StaticsReport,
+}
+
+fn node_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
+    let id = index(v, &format!("{ctx}: node id"))?;
+    m.check_node(ctx, id)?;
+    Ok(id)
+}
+
+fn stay_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
+    let id = index(v, &format!("{ctx}: cable id"))?;
+    m.check_stay(ctx, id)?;
+    Ok(id)
+}
+
+fn material_from(map: &Map) -> Result<Material> {
+    let o = Opts::new(map, "material", &["e", "nu", "rho"])?;
+    let m = Material {
+        e: o.req_num("e")?,
+        nu: o.num_or("nu", 0.3)?,
+        rho: o.num_or("rho", 0.0)?,
+    };
+    m.check()?;
+    Ok(m)
+}
+
+fn section_from(map: &Map) -> Result<Section> {
+    let o = Opts::new(map, "section", &["a", "iy", "iz", "j", "ip", "extra_mass"])?;
+    let iy = o.req_num("iy")?;
+    let iz = o.req_num("iz")?;
+    let s = Section {
+        a: o.req_num("a")?,
+        iy,
+        iz,
+        j: o.req_num("j")?,
+        ip: o.num_or("ip", iy + iz)?,
+        extra_mass: o.num_or("extra_mass", 0.0)?,
+    };
+    s.check()?;
+    Ok(s)
+}
+
+fn statics_options(map: &Map) -> Result<StaticsOptions> {
+    let o = Opts::new(
+        map,
+        "statics",
+        &["steps", "max_iter", "tol_force", "tol_disp", "max_cuts"],
+    )?;
+    let d = StaticsOptions::default();
+    Ok(StaticsOptions {
+        steps: o.int_or("steps", 10)?,
+        max_iter: o.int_or("max_iter", d.max_iter)?,
+        tol_force: o.num_or("tol_force", d.tol_force)?,
+        tol_disp: o.num_or("tol_disp", d.tol_disp)?,
+        max_cuts: o.int_or("max_cuts", d.max_cuts)?,
+    })
+}
+
+/// Solve the statics of the session's model from its current state; the converged state
+/// becomes the reference state.
+fn run_statics(mr: &ModelRef, opts: &StaticsOptions) -> Result<StaticsResult> {
+    let mut s = mr.write();
+    let Session { model, state } = &mut *s;
+    state.extend_to(model);
+    let mut trial = state.clone();
+    let mut solver = StaticSolver::new(model)?;
+    let report = solver.solve(&mut trial, opts)?;
+    let reactions = solver.reactions(&trial);
+    *state = trial;
+    Ok(StaticsResult {
+        state: Arc::new(state.clone()),
+        reactions: Arc::new(reactions),
+        report,
+    })
+}
+
+fn tensions(s: &Session, stay: usize) -> Vec<f64> {
+    let (m, st) = (&s.model, &s.state);
+    m.stays[stay]
+        .elements
+        .iter()
+        .map(|&e| {
+            let crate::model::ElementDef::Cable { nodes: [a, b], .. } = m.elements[e] else {
+                return 0.0;
+            };
+            let (d0, du) = st.chord(m, a, b);
+            let p = m.stays[stay].props(m.length(&m.elements[e]));
+            let (_, el) = cable::length_and_elongation(&d0, &du);
+            cable::basic_force(&p, &st.cable[e], el)
+        })
+        .collect()
+}
+
+fn disp_of(state: &State, node: usize) -> Array {
+    let u = state.u[node];
+    let r = state.rotation_vector(node);
+    to_array(&[u[0], u[1], u[2], r[0], r[1], r[2]])
+}
+
+/// Register the model and statics functions.
+pub fn register(api: &mut Api) {
+    api.engine.register_type_with_name::<ModelRef>("Model");
+    api.engine.register_type_with_name::<Material>("Material");
+    api.engine.register_type_with_name::<Section>("Section");
+    api.engine
+        .register_type_with_name::<StaticsResult>("Statics");
+    api.engine.register_fn("to_string", |m: &mut ModelRef| {
+        let s = m.read();
+        format!(
+            "Model({} nodes, {} elements, {} cables)",
+            s.model.nodes.len(),
+            s.model.elements.len(),
+            s.model.stays.len()
+        )
+    });
+    api.engine.register_fn("to_string", |r: &mut StaticsResult| {
+        format!(
+            "Statics({} steps, {} iterations, {} factorizations, {} cuts)",
+            r.report.steps, r.report.iterations, r.report.factorizations, r.report.cuts
+        )
+    });
+
+    api.reg(
+        "model",
+        doc(
+            "model() -> Model",
+            "An empty finite-element model. Add nodes, elements, supports and loads to it, then solve.",
+            "let m = model();\nprint(m);",
+        ),
+    )
+    .register_into_engine(api.engine, ModelRef::new);
+
+    api.reg(
+        "material",
+        doc(
+            "material(#{ e, nu, rho }) -> Material",
+            "An isotropic material: Young's modulus e (Pa, required), Poisson's ratio nu (default 0.3), density rho (kg/m³, default 0: massless and weightless).",
+            "let steel = material(#{ e: 2.06e11, nu: 0.3, rho: 7850.0 });",
+        ),
+    )
+    .register_into_engine(api.engine, |m: Map| -> Rr<Material> {
+        material_from(&m).rhai()
+    });
+
+    api.reg(
+        "section",
+        doc(
+            "section(#{ a, iy, iz, j, ip, extra_mass }) -> Section",
+            "A beam cross-section: area a (m²), second moments iy (about local y: for a member with the default up vector = global z, vertical bending) and iz (about local z) (m⁴), torsion constant j (m⁴), all required; polar moment ip for torsional inertia (default iy + iz) and non-structural mass extra_mass (kg/m, default 0: ballast, track, equipment; it adds mass and weight, not stiffness).",
+            "let deck = section(#{ a: 1.2, iy: 2.5, iz: 30.0, j: 5.0, extra_mass: 8000.0 });",
+        ),
+    )
+    .register_into_engine(api.engine, |m: Map| -> Rr<Section> {
+        section_from(&m).rhai()
+    });
+
+    api.reg(
+        "node",
+        doc(
+            "m.node(x, y, z) -> id",
+            "Add a node at (x, y, z) in metres (x along the bridge, y lateral to the left, z up); returns its id. A node touched only by cables or springs carries ux uy uz; one touched by a beam also rx ry rz.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(10.0, 0.0, 2.5);\nprint(b);",
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |m: &mut ModelRef, x: Dynamic, y: Dynamic, z: Dynamic| -> Rr<i64> {
+            let p = [
+                finite(&x, "node: x").rhai()?,
+                finite(&y, "node: y").rhai()?,
+                finite(&z, "node: z").rhai()?,
+            ];
+            Ok(m.write().model.add_node(p).rhai()? as i64)
+        },
+    );
+
+    api.reg(
+        "fix",
+        doc(
+            "m.fix(node, dirs)",
+            "Fix directions of a node: \"all\", \"xyz\" (translations), \"rxyz\" (rotations), or names such as \"x y z rx\" (also ux uy uz ry rz). Rotations named for a node that carries none are ignored.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nm.fix(a, \"all\");\nlet b = m.node(5, 0, 0);\nm.fix(b, \"y z\");",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, n: Dynamic, d: &str| -> Rr<()> {
+        let mut s = m.write();
+        let id = node_of(&s.model, "fix", &n).rhai()?;
+        s.model.fix(id, d).rhai()
+    });
+
+    let beam = |m: &mut ModelRef,
+                a: Dynamic,
+                b: Dynamic,
+                mat: Material,
+                sec: Section,
+                opts: Option<Map>|
+     -> Result<i64> {
+        let mut s = m.write();
+        let model = &mut s.model;
+        let a = node_of(model, "beam", &a)?;
+        let b = node_of(model, "beam", &b)?;
+        let up = match &opts {
+            Some(map) => {
+                let o = Opts::new(map, "beam", &["up"])?;
+                o.get("up").map(|v| vec_n::<3>(v, "beam: 'up'")).transpose()?
+            }
+            None => None,
+        };
+        let mat_id = model.add_material(mat)?;
+        let sec_id = model.add_section(sec)?;
+        Ok(model.add_beam(a, b, mat_id, sec_id, up)? as i64)
+    };
+    api.reg(
+        "beam",
+        doc(
+            "m.beam(a, b, material, section [, #{ up: [x, y, z] }]) -> element id",
+            "A 3D corotational beam-column from node a to node b (large displacements and rotations, beam-column effect, consistent mass with rotary and torsional inertia). Local x runs from a to b; local z lies in the plane of x and `up` (default global z, or global x for a vertical member); local y = z × x.",
+            "let m = model();\nlet steel = material(#{ e: 2.06e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 1e-3, iz: 2e-3, j: 5e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(6, 0, 0);\nlet c = m.node(6, 0, 8);\nm.beam(a, b, steel, s);\nm.beam(b, c, steel, s, #{ up: [0, 1, 0] });",
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        move |m: &mut ModelRef, a: Dynamic, b: Dynamic, mat: Material, sec: Section| -> Rr<i64> {
+            beam(m, a, b, mat, sec, None).rhai()
+        },
+    );
+    api.reg("beam", Doc::Overload).register_into_engine(
+        api.engine,
+        move |m: &mut ModelRef,
+              a: Dynamic,
+              b: Dynamic,
+              mat: Material,
+              sec: Section,
+              o: Map|
+              -> Rr<i64> { beam(m, a, b, mat, sec, Some(o)).rhai() },
+    );
+
+    api.reg(
+        "cable",
+        doc(
+            "m.cable(a, b, #{ e, area, tension, rho, segments, slack }) -> cable id",
+            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus evaluated at the committed tension), slack (default false; true = tension-only).",
+            "let m = model();\nlet a = m.node(0, 0, 100);\nlet b = m.node(150, 0, 0);\nm.fix(a, \"all\");\nm.fix(b, \"all\");\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.0157, tension: 5.0e6, segments: 10 });\nprint(m.cable_nodes(c));",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, a: Dynamic, b: Dynamic, o: Map| -> Rr<i64> {
+        let f = || -> Result<i64> {
+            let mut s = m.write();
+            let a = node_of(&s.model, "cable", &a)?;
+            let b = node_of(&s.model, "cable", &b)?;
+            let o = Opts::new(&o, "cable", &["e", "area", "tension", "rho", "segments", "slack"])?;
+            let spec = StaySpec {
+                e: o.req_num("e")?,
+                area: o.req_num("area")?,
+                tension: o.req_num("tension")?,
+                rho: o.num_or("rho", 7850.0)?,
+                segments: o.int_or("segments", 10)?,
+                slack: o.bool_or("slack", false)?,
+            };
+            Ok(s.model.add_stay(a, b, spec)? as i64)
+        };
+        f().rhai()
+    });
+
+    api.reg(
+        "spring",
+        doc(
+            "m.spring(a, b, #{ kx, ky, kz, cx, cy, cz }) -> element id",
+            "A spring–dashpot between nodes a and b acting on the three translations in global axes: stiffness k (N/m) and viscous damping c (N·s/m) in x, y, z (each default 0). For rail pads and ballast, x is along the track, y lateral and z vertical.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(0, 0, 0.2);\nm.fix(a, \"all\");\nm.spring(a, b, #{ kx: 5e7, ky: 2.8e8, kz: 5e7, cz: 1e4 });",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, a: Dynamic, b: Dynamic, o: Map| -> Rr<i64> {
+        let f = || -> Result<i64> {
+            let mut s = m.write();
+            let a = node_of(&s.model, "spring", &a)?;
+            let b = node_of(&s.model, "spring", &b)?;
+            let o = Opts::new(&o, "spring", &["kx", "ky", "kz", "cx", "cy", "cz"])?;
+            let k = [o.num_or("kx", 0.0)?, o.num_or("ky", 0.0)?, o.num_or("kz", 0.0)?];
+            let c = [o.num_or("cx", 0.0)?, o.num_or("cy", 0.0)?, o.num_or("cz", 0.0)?];
+            Ok(s.model.add_spring(a, b, k, c)? as i64)
+        };
+        f().rhai()
+    });
+
+    api.reg(
+        "rigid",
+        doc(
+            "m.rigid(master, slave)",
+            "Tie node slave rigidly to node master (master–slave elimination, exact for large rotations: the slave keeps its offset from the master as the master rotates). Typical use: cable anchors offset from a deck spine node. A slave may not be fixed, nor be a master.",
+            "let m = model();\nlet steel = material(#{ e: 2.06e11 });\nlet s = section(#{ a: 0.05, iy: 1e-3, iz: 2e-3, j: 5e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(5, 0, 0);\nm.beam(a, b, steel, s);\nlet anchor = m.node(5, 3, 0);\nm.rigid(b, anchor);",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, a: Dynamic, b: Dynamic| -> Rr<()> {
+        let mut s = m.write();
+        let a = node_of(&s.model, "rigid", &a).rhai()?;
+        let b = node_of(&s.model, "rigid", &b).rhai()?;
+        s.model.add_rigid(a, b).rhai()
+    });
+
+    api.reg(
+        "mass",
+        doc(
+            "m.mass(node, kg)",
+            "Add a lumped mass (kg) acting in the three translations of a node; under gravity it also adds its weight.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nm.mass(a, 1200);",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, n: Dynamic, kg: Dynamic| -> Rr<()> {
+        let mut s = m.write();
+        let id = node_of(&s.model, "mass", &n).rhai()?;
+        let kg = finite(&kg, "mass: kg").rhai()?;
+        s.model.add_mass(id, kg).rhai()
+    });
+
+    api.reg(
+        "load",
+        doc(
+            "m.load(node, [fx, fy, fz, mx, my, mz])",
+            "Add a static nodal load (N, N·m; global axes). Loads add up; statics applies them together with self-weight.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nm.load(a, [0, 0, -1.0e5, 0, 0, 0]);",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, n: Dynamic, f: Dynamic| -> Rr<()> {
+        let mut s = m.write();
+        let id = node_of(&s.model, "load", &n).rhai()?;
+        let f = vec_n::<6>(&f, "load: [fx, fy, fz, mx, my, mz]").rhai()?;
+        s.model.add_load(id, f).rhai()
+    });
+
+    api.reg(
+        "gravity",
+        doc(
+            "m.gravity(g)",
+            "Switch on self-weight with gravitational acceleration g (m/s², acting in −z): members from their density and extra mass, cables from rho·area, lumped masses.",
+            "let m = model();\nm.gravity(9.81);",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, g: Dynamic| -> Rr<()> {
+        let g = finite(&g, "gravity: g").rhai()?;
+        m.write().model.set_gravity(g).rhai()
+    });
+
+    api.reg(
+        "coords",
+        doc(
+            "m.coords(node) -> [x, y, z]",
+            "The position of a node as built (m).",
+            "let m = model();\nlet a = m.node(1, 2, 3);\nprint(m.coords(a));",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, n: Dynamic| -> Rr<Array> {
+        let s = m.read();
+        let id = node_of(&s.model, "coords", &n).rhai()?;
+        Ok(to_array(&s.model.nodes[id]))
+    });
+
+    api.reg(
+        "cable_nodes",
+        doc(
+            "m.cable_nodes(cable) -> [ids]",
+            "The node ids along a stay, from its first anchor to its last.",
+            "let m = model();\nlet a = m.node(0, 0, 50);\nlet b = m.node(80, 0, 0);\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.01, tension: 2e6, segments: 4 });\nprint(m.cable_nodes(c));",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, c: Dynamic| -> Rr<Array> {
+        let s = m.read();
+        let id = stay_of(&s.model, "cable_nodes", &c).rhai()?;
+        Ok(s.model.stays[id]
+            .nodes
+            .iter()
+            .map(|&n| Dynamic::from_int(n as i64))
+            .collect())
+    });
+
+    api.reg(
+        "statics",
+        doc(
+            "m.statics([#{ steps, max_iter, tol_force, tol_disp, max_cuts }]) -> Statics",
+            "Nonlinear static solution (Newton–Raphson with load stepping) of self-weight and nodal loads, starting from the current state; the converged state becomes the model's reference state (for m.tension, modes and transient analyses). steps: load increments (default 10); max_iter: Newton iterations per increment (40); tol_force: relative residual (1e-9); tol_disp: displacement increment relative to the model size, and in rad for rotations (1e-9); max_cuts: halvings of a diverging increment (10).",
+            "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(4, 0, 0);\nm.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics(#{ steps: 2 });\nprint(st.disp(b));\nprint(st.reaction(a));",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, o: Map| -> Rr<StaticsResult> {
+        let opts = statics_options(&o).rhai()?;
+        run_statics(m, &opts).rhai()
+    });
+    api.reg("statics", Doc::Overload)
+        .register_into_engine(api.engine, |m: &mut ModelRef| -> Rr<StaticsResult> {
+            let opts = statics_options(&Map::new()).rhai()?;
+            run_statics(m, &opts).rhai()
+        });
+
+    api.reg(
+        "disp",
+        doc(
+            "st.disp(node) -> [ux, uy, uz, rx, ry, rz]  (also m.disp(node))",
+            "Displacement of a node in a static solution (m; rotations as a rotation vector, rad). On a model, the current reference state.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(0, 0, 1);\nm.fix(a, \"all\");\nm.spring(a, b, #{ kx: 1e6, ky: 1e6, kz: 1e6 });\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics();\nprint(st.disp(b));\nprint(m.disp(b));",
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut StaticsResult, n: Dynamic| -> Rr<Array> {
+        let id = index(&n, "disp: node id").rhai()?;
+        if id >= r.state.u.len() {
+            return Err(super::rhai_err(Error::input(format!(
+                "disp: unknown node id {id} (the solution has {} nodes)",
+                r.state.u.len()
+            ))));
+        }
+        Ok(disp_of(&r.state, id))
+    });
+    api.reg("disp", Doc::Overload)
+        .register_into_engine(api.engine, |m: &mut ModelRef, n: Dynamic| -> Rr<Array> {
+            let mut s = m.write();
+            let id = node_of(&s.model, "disp", &n).rhai()?;
+            let Session { model, state } = &mut *s;
+            state.extend_to(model);
+            Ok(disp_of(state, id))
+        });
+
+    api.reg(
+        "reaction",
+        doc(
+            "st.reaction(node) -> [fx, fy, fz, mx, my, mz]",
+            "Support reaction at a node in a static solution (N, N·m; zero in free directions).",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(0, 0, 1);\nm.fix(a, \"all\");\nm.spring(a, b, #{ kx: 1e6, ky: 1e6, kz: 1e6 });\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nprint(m.statics().reaction(a));",
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut StaticsResult, n: Dynamic| -> Rr<Array> {
+        let id = index(&n, "reaction: node id").rhai()?;
+        if id >= r.reactions.len() {
+            return Err(super::rhai_err(Error::input(format!(
+                "reaction: unknown node id {id} (the solution has {} nodes)",
+                r.reactions.len()
+            ))));
+        }
+        Ok(to_array(&r.reactions[id]))
+    });
+
+    api.reg(
+        "iterations",
+        doc(
+            "st.iterations() -> int",
+            "Newton iterations the static solution took (all increments).",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(0, 0, 1);\nm.fix(a, \"all\");\nm.spring(a, b, #{ kz: 1e6, kx: 1, ky: 1 });\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nprint(m.statics().iterations());",
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut StaticsResult| r.report.iterations as i64);
+
+    api.reg(
+        "tension",
+        doc(
+            "m.tension(cable) -> [N per segment]",
+            "Axial force of each segment of a stay in the current state (N, tension positive), from its first anchor to its last.",
+            "let m = model();\nlet a = m.node(0, 0, 30);\nlet b = m.node(40, 0, 0);\nm.fix(a, \"all\");\nm.fix(b, \"all\");\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.005, tension: 1e6, segments: 8 });\nm.gravity(9.81);\nm.statics();\nprint(m.tension(c));",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, c: Dynamic| -> Rr<Array> {
+        let mut s = m.write();
+        let id = stay_of(&s.model, "tension", &c).rhai()?;
+        let Session { model, state } = &mut *s;
+        state.extend_to(model);
+        Ok(to_array(&tensions(&s, id)))
+    });
+
+    api.reg(
+        "shape",
+        doc(
+            "m.shape(#{ nodes, cables, tol, max_iter, steps }) -> #{ iterations, max_disp, tensions }",
+            "The zero-displacement initial-shape method (Zhu et al. 2019): find the initial force P0 of each cable (one unknown per cable) so that under self-weight each listed deck anchor node has |uz| ≤ tol (m, default 1e-4). nodes: the deck anchor nodes; cables: the cable tensioned for each node, in the same order (default: every cable in creation order). The model's cable tensions are updated and the self-weight state becomes the reference state. max_iter default 20, steps (load increments of each static solution) default 5.",
+            "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 0.002, iz: 0.01, j: 0.003 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(30, 0, 0);\nlet t = m.node(0, 0, 20);\nm.fix(a, \"all\");\nm.fix(t, \"all\");\nm.beam(a, b, steel, s);\nlet c = m.cable(t, b, #{ e: 1.95e11, area: 0.003, tension: 1e5, segments: 6 });\nm.gravity(9.81);\nlet r = m.shape(#{ nodes: [b], cables: [c], tol: 1e-5 });\nprint(r);",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, o: Map| -> Rr<Map> {
+        let f = || -> Result<Map> {
+            let o = Opts::new(&o, "shape", &["nodes", "cables", "tol", "max_iter", "steps"])?;
+            let nodes = indices(o.req("nodes")?, "shape: 'nodes'")?;
+            let mut s = m.write();
+            let stays = match o.indices_opt("cables")? {
+                Some(c) => c,
+                None => (0..s.model.stays.len()).collect(),
+            };
+            let opts = ShapeOptions {
+                nodes,
+                stays,
+                tol: o.num_or("tol", 1e-4)?,
+                max_iter: o.int_or("max_iter", 20)?,
+                statics: StaticsOptions {
+                    steps: o.int_or("steps", 5)?,
+                    ..Default::default()
+                },
+            };
+            let (rep, state) = find_shape(&mut s.model, &opts)?;
+            s.state = state;
+            let mut out = Map::new();
+            out.insert("iterations".into(), Dynamic::from_int(rep.iterations as i64));
+            out.insert("max_disp".into(), Dynamic::from_float(rep.max_disp));
+            out.insert("tensions".into(), Dynamic::from_array(to_array(&rep.tensions)));
+            Ok(out)
+        };
+        f().rhai()
+    });
+
+    api.reg(
+        "weight",
+        doc(
+            "m.weight() -> N",
+            "Total weight of the model (N) at its gravity: members, cables and lumped masses.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nm.mass(a, 1000);\nm.gravity(9.81);\nprint(m.weight());",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef| {
+        let s = m.read();
+        s.model.total_mass() * s.model.gravity
+    });
+}
