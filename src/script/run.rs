@@ -70,6 +70,29 @@ pub fn run_file(path: &Path, out_dir: &Path) -> Result<(), ScriptError> {
     run_source(&name, &src, env)
 }
 
+/// Run the script at `path` with output under `out_dir`, collecting what it prints
+/// (for tests and verification runs).
+pub fn run_file_captured(path: &Path, out_dir: &Path) -> Result<String, ScriptError> {
+    let name = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| ScriptError {
+        message: format!("{name}: {e}"),
+    })?;
+    let env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf));
+    let (mut engine, _) = create_engine(env);
+    let out = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
+    let sink = out.clone();
+    engine.on_print(move |s| {
+        let mut o = sink.lock().unwrap_or_else(|e| e.into_inner());
+        o.push_str(s);
+        o.push('\n');
+    });
+    engine.run(&src).map_err(|e| ScriptError {
+        message: locate(&name, &e),
+    })?;
+    let text = out.lock().unwrap_or_else(|e| e.into_inner()).clone();
+    Ok(text)
+}
+
 /// Run script text `src` (named `name` in errors) in `env`.
 pub fn run_source(name: &str, src: &str, env: ScriptEnv) -> Result<(), ScriptError> {
     let (engine, _) = create_engine(env);
