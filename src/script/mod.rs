@@ -6,6 +6,7 @@
 //! every example all read the same list.
 
 pub mod opts;
+pub mod plot_api;
 pub mod run;
 
 use crate::Error;
@@ -171,7 +172,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
-    let _ = api;
+    plot_api::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

@@ -91,13 +91,13 @@ pub fn to_array(xs: &[f64]) -> Array {
 /// ```
 pub struct Opts<'a> {
     map: &'a Map,
-    ctx: &'static str,
+    ctx: &'a str,
     accepted: &'static [&'static str],
 }
 
 impl<'a> Opts<'a> {
     /// Check that every key of `map` is in `accepted`; `ctx` names the function in errors.
-    pub fn new(map: &'a Map, ctx: &'static str, accepted: &'static [&'static str]) -> Result<Self> {
+    pub fn new(map: &'a Map, ctx: &'a str, accepted: &'static [&'static str]) -> Result<Self> {
         for k in map.keys() {
             if !accepted.contains(&k.as_str()) {
                 return Err(Error::input(format!(

@@ -1,0 +1,204 @@
+//! Script names for plots and units: `plot(#{ ... })` and `kmh(v)`.
+
+use super::opts::{nums, Opts};
+use super::{doc, Api, OrRhai, Rr};
+use crate::plot::{line_chart, Chart, Series, Style, DEFAULT_SIZE};
+use crate::{output, Error, Result};
+use rhai::{Array, Dynamic, Map};
+
+const PLOT_KEYS: &[&str] = &[
+    "file", "title", "x_label", "y_label", "series", "width", "height",
+];
+const SERIES_KEYS: &[&str] = &["name", "x", "y", "style"];
+
+/// Register `plot` and `kmh`.
+pub fn register(api: &mut Api) {
+    let env = api.env.clone();
+    api.reg(
+        "plot",
+        doc(
+            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style }], width, height }) -> path",
+            "Draw a PNG chart into the output folder and return the path written. `file` (required) \
+             is relative to the output folder (--out, default out/). `series` (required) is an array \
+             of maps, each with `x` and `y` (arrays of numbers of equal length, integers or floats), \
+             an optional legend `name`, and `style`: \"line\" (default) or \"points\" (markers only, \
+             e.g. stay tension against cable number). `title`, `x_label`, `y_label` are optional text; \
+             `width` and `height` are pixels (default 1200 x 800). A legend is drawn when there is \
+             more than one series or a series has a name. The file is written whole (temporary file, \
+             then rename).",
+            r#"let x = [];
+let y = [];
+for i in 0..=20 { let s = i * 10.0; x.push(s); y.push(-0.002 * s * (200.0 - s) / 100.0); }
+plot(#{ file: "deck.png", title: "Deck deflection", x_label: "x (m)", y_label: "uz (m)",
+        series: [#{ name: "uz", x: x, y: y },
+                 #{ name: "anchors", x: [0, 100, 200], y: [0, -0.2, 0], style: "points" }] });"#,
+        ),
+    )
+    .register_into_engine(api.engine, move |m: Map| -> Rr<String> {
+        let (file, chart) = parse(&m).rhai()?;
+        let path = output::resolve(&env.out_dir, &file).rhai()?;
+        line_chart(&path, &chart).rhai()?;
+        Ok(path.display().to_string())
+    });
+
+    api.reg(
+        "kmh",
+        doc(
+            "kmh(v) -> m/s",
+            "Convert a speed in km/h to m/s (scripts use m/s everywhere). Integers are accepted.",
+            "let v = kmh(120); // 33.33 m/s\nif (v - 33.333).abs() > 1e-3 { throw \"kmh\"; }",
+        ),
+    )
+    .register_into_engine(api.engine, |v: Dynamic| -> Rr<f64> {
+        Ok(super::opts::finite(&v, "kmh: speed").rhai()? / 3.6)
+    });
+}
+
+/// The file name and the chart described by a `plot` option map.
+fn parse(m: &Map) -> Result<(String, Chart)> {
+    let o = Opts::new(m, "plot", PLOT_KEYS)?;
+    let file = o.req_str("file")?;
+    let text = |k: &str| o.str_opt(k).map(Option::unwrap_or_default);
+    // An absurd size becomes u32::MAX, which the plot's own size check reports.
+    let px = |k: &str, d: u32| {
+        o.int_or(k, d as usize)
+            .map(|v| u32::try_from(v).unwrap_or(u32::MAX))
+    };
+    let list = o.req("series")?;
+    let list = list.clone().try_cast::<Array>().ok_or_else(|| {
+        Error::input(format!(
+            "plot: 'series' must be an array of maps #{{ name, x, y }}, got {}",
+            list.type_name()
+        ))
+    })?;
+    let series = list
+        .iter()
+        .enumerate()
+        .map(|(i, s)| series_from(s, &format!("plot: series[{i}]")))
+        .collect::<Result<Vec<_>>>()?;
+    let chart = Chart {
+        title: text("title")?,
+        x_label: text("x_label")?,
+        y_label: text("y_label")?,
+        series,
+        width: px("width", DEFAULT_SIZE.0)?,
+        height: px("height", DEFAULT_SIZE.1)?,
+    };
+    Ok((file, chart))
+}
+
+/// One series map; `ctx` (e.g. `plot: series[2]`) names it in errors.
+fn series_from(v: &Dynamic, ctx: &str) -> Result<Series> {
+    let m = v.clone().try_cast::<Map>().ok_or_else(|| {
+        Error::input(format!(
+            "{ctx} must be a map #{{ name, x, y }}, got {}",
+            v.type_name()
+        ))
+    })?;
+    let o = Opts::new(&m, ctx, SERIES_KEYS)?;
+    let style = match o.str_opt("style")?.as_deref() {
+        None | Some("line") => Style::Line,
+        Some("points") => Style::Points,
+        Some(other) => {
+            return Err(Error::input(format!(
+                "{ctx}: 'style' must be \"line\" or \"points\", got \"{other}\""
+            )))
+        }
+    };
+    Ok(Series {
+        name: o.str_opt("name")?.unwrap_or_default(),
+        x: nums(o.req("x")?, &format!("{ctx}: 'x'"))?,
+        y: nums(o.req("y")?, &format!("{ctx}: 'y'"))?,
+        style,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::script::run::locate;
+    use crate::script::{create_engine, ScriptEnv};
+
+    /// Evaluate `src` with output under a fresh temporary folder; Err is `LINE:COL: message`.
+    fn eval(src: &str) -> (std::path::PathBuf, Result<rhai::Dynamic, String>) {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let dir = std::env::temp_dir().join(format!(
+            "stayrail-plotapi-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::SeqCst)
+        ));
+        let (engine, _) = create_engine(ScriptEnv::new(&dir, None));
+        let r = engine
+            .eval::<rhai::Dynamic>(src)
+            .map_err(|e| locate("t", &e));
+        (dir, r)
+    }
+
+    #[test]
+    fn plot_writes_under_the_output_folder_and_returns_the_path() {
+        let (dir, r) = eval(
+            r#"plot(#{ file: "a/b.png", series: [#{ x: [1, 2, 3], y: [1.5, 2, 0], style: "points" }] })"#,
+        );
+        let path = dir.join("a/b.png");
+        assert_eq!(
+            r.unwrap().into_string().unwrap(),
+            path.display().to_string()
+        );
+        assert!(path.exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn bad_plot_options_are_exact_errors() {
+        let err = |src: &str| eval(src).1.unwrap_err();
+        assert_eq!(
+            err(r#"plot(#{ series: [] })"#),
+            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", colour: 1, series: [] })"#),
+            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", series: 3 })"#),
+            "t:1:1: plot: 'series' must be an array of maps #{ name, x, y }, got i64"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", series: [#{ x: [0], y: [0] }, #{ x: [1] }] })"#),
+            "t:1:1: plot: series[1]: missing key 'y'; accepted keys: name, x, y, style"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", series: [#{ x: [0, "a"], y: [0, 1] }] })"#),
+            "t:1:1: plot: series[0]: 'x'[1] must be a number, got string"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", series: [#{ x: [0], y: [0], style: "bars" }] })"#),
+            "t:1:1: plot: series[0]: 'style' must be \"line\" or \"points\", got \"bars\""
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "../a.png", series: [#{ x: [0], y: [0] }] })"#)
+                .split(" (")
+                .next()
+                .unwrap(),
+            "t:1:1: output file '../a.png' must be a relative path inside the output folder"
+        );
+        let (dir, r) = eval(r#"plot(#{ file: "e.png", series: [#{ name: "uz", x: [], y: [] }] })"#);
+        assert_eq!(
+            r.unwrap_err(),
+            format!(
+                "t:1:1: plot {}: series 'uz' is empty",
+                dir.join("e.png").display()
+            )
+        );
+    }
+
+    #[test]
+    fn kmh_converts_integers_and_floats() {
+        assert_eq!(eval("kmh(36)").1.unwrap().as_float().unwrap(), 10.0);
+        assert_eq!(eval("kmh(72.0)").1.unwrap().as_float().unwrap(), 20.0);
+        assert_eq!(
+            eval(r#"kmh("fast")"#).1.unwrap_err(),
+            "t:1:1: kmh: speed must be a number, got string"
+        );
+    }
+}
