@@ -1,10 +1,632 @@
 //! The interactive REPL (rustyline): one scope kept across lines, history, completion,
 //! multi-line input, help, and Ctrl-C to stop a running analysis.
+//!
+//! The parts that decide something are plain functions and a [`Session`] type, tested
+//! without a terminal: [`is_incomplete`] (does the input need more lines?), [`complete_word`]
+//! (Tab candidates) and [`Session::eval`] / [`Session::describe`] (evaluate with a kept
+//! scope; format an error with the source line and a caret). [`run`] wires them to the
+//! terminal.
 
+use crate::interrupt;
+use crate::script::run::innermost;
+use crate::script::{create_engine, ScriptEnv};
+use rhai::{Dynamic, Engine, EvalAltResult, Scope, AST};
+use rustyline::completion::Completer;
+use rustyline::error::ReadlineError;
+use rustyline::highlight::Highlighter;
+use rustyline::hint::Hinter;
+use rustyline::history::DefaultHistory;
+use rustyline::validate::{ValidationContext, ValidationResult, Validator};
+use rustyline::{CompletionType, Config, Context, Editor};
+use std::collections::HashMap;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Run the REPL until the user leaves it.
+/// Rhai keywords and built-in statements offered by Tab completion.
+const KEYWORDS: &[&str] = &[
+    "let",
+    "const",
+    "fn",
+    "private",
+    "if",
+    "else",
+    "switch",
+    "while",
+    "loop",
+    "do",
+    "until",
+    "for",
+    "in",
+    "break",
+    "continue",
+    "return",
+    "throw",
+    "try",
+    "catch",
+    "import",
+    "export",
+    "as",
+    "true",
+    "false",
+    "this",
+    "global",
+    "Fn",
+    "call",
+    "curry",
+    "print",
+    "debug",
+    "type_of",
+    "is_def_var",
+    "is_def_fn",
+    "eval",
+];
+
+/// A REPL session: the engine, the scope kept across inputs and the functions defined so far.
+pub struct Session {
+    engine: Engine,
+    scope: Scope<'static>,
+    /// Script functions of every earlier input (its statements are cleared after each run).
+    lib: AST,
+    /// The input text that defined each script function, to show the line of an error
+    /// raised inside a function defined earlier.
+    fn_text: HashMap<String, String>,
+    /// Registered function names (documented ones and the standard library), sorted.
+    registered: Vec<String>,
+}
+
+impl Session {
+    /// A session whose scripts write under `env.out_dir`.
+    pub fn new(env: ScriptEnv) -> Self {
+        let (engine, docs) = create_engine(env);
+        let mut registered: Vec<String> = docs.iter().map(|d| d.name.to_string()).collect();
+        // Every registered function (also undocumented ones and Rhai's standard library):
+        // signatures read `name(a: T, ...) -> R`; keep plain identifiers only (no operators,
+        // no `get$field` property accessors).
+        registered.extend(
+            engine
+                .gen_fn_signatures(true)
+                .iter()
+                .filter_map(|s| s.split('(').next())
+                .filter(|n| is_identifier(n))
+                .map(str::to_string),
+        );
+        registered.sort();
+        registered.dedup();
+        Session {
+            engine,
+            scope: Scope::new(),
+            lib: AST::empty(),
+            fn_text: HashMap::new(),
+            registered,
+        }
+    }
+
+    /// Evaluate one input (possibly many lines) in the kept scope: variables and functions
+    /// of earlier inputs are visible, and those defined here stay for later ones.
+    pub fn eval(&mut self, src: &str) -> Result<Dynamic, Box<EvalAltResult>> {
+        let ast = self.engine.compile_with_scope(&self.scope, src)?;
+        for f in ast.iter_functions() {
+            self.fn_text.insert(f.name.to_string(), src.to_string());
+        }
+        // Earlier functions + this input's functions (which replace same-named ones) and
+        // statements; the statements are dropped again so that they run only once.
+        self.lib = self.lib.merge(&ast);
+        let result = self
+            .engine
+            .eval_ast_with_scope::<Dynamic>(&mut self.scope, &self.lib);
+        self.lib.clear_statements();
+        result
+    }
+
+    /// An error of [`Session::eval`] on input `src` as the user sees it: the message, then
+    /// the failing source line with a caret under the failing position.
+    pub fn describe(&self, src: &str, err: &EvalAltResult) -> String {
+        if matches!(err, EvalAltResult::ErrorTerminated(..)) {
+            return "interrupted by the user".into();
+        }
+        let (pos, msg) = innermost(err);
+        let (text, in_fn) = self.source_of(err, src, None);
+        let mut out = format!("error: {msg}");
+        let (Some(text), Some(line)) = (text, pos.line()) else {
+            return out;
+        };
+        let Some(code) = text.lines().nth(line - 1) else {
+            return out;
+        };
+        if let Some(name) = in_fn {
+            out.push_str(&format!("\n  in fn {name}, defined by an earlier input:"));
+        }
+        let num = line.to_string();
+        let pad = " ".repeat(num.len());
+        out.push_str(&format!("\n {num} | {code}"));
+        if let Some(col) = pos.position() {
+            // Keep tabs so that the caret lines up with the character above it.
+            let lead: String = code
+                .chars()
+                .take(col.saturating_sub(1))
+                .map(|c| if c == '\t' { '\t' } else { ' ' })
+                .collect();
+            out.push_str(&format!("\n {pad} | {lead}^"));
+        }
+        out
+    }
+
+    /// The text that the innermost position of `err` refers to, following the same path
+    /// as [`innermost`]: this input, or the earlier input that defined the function in
+    /// which the error happened (named in the second value when it is not this input);
+    /// `None` when it lies in an imported module's file.
+    fn source_of<'s>(
+        &'s self,
+        err: &EvalAltResult,
+        text: &'s str,
+        in_fn: Option<&'s str>,
+    ) -> (Option<&'s str>, Option<&'s str>) {
+        match err {
+            EvalAltResult::ErrorInFunctionCall(name, _, inner, _)
+                if !innermost(inner).0.is_none() =>
+            {
+                match self.fn_text.get_key_value(name.as_str()) {
+                    Some((name, def)) => {
+                        let in_fn = (def != text || in_fn.is_some()).then_some(name.as_str());
+                        self.source_of(inner, def, in_fn)
+                    }
+                    None => (None, None),
+                }
+            }
+            EvalAltResult::ErrorInModule(_, inner, _) if !innermost(inner).0.is_none() => {
+                (None, None)
+            }
+            _ => (Some(text), in_fn),
+        }
+    }
+
+    /// Tab-completion names: registered functions, Rhai keywords, script functions defined
+    /// so far and the variables in scope; sorted, without duplicates.
+    pub fn names(&self) -> Vec<String> {
+        let mut v = self.registered.clone();
+        v.extend(KEYWORDS.iter().map(|k| k.to_string()));
+        v.extend(self.lib.iter_functions().map(|f| f.name.to_string()));
+        v.extend(self.scope.iter().map(|(n, ..)| n.to_string()));
+        v.sort();
+        v.dedup();
+        v
+    }
+}
+
+/// Is `s` a plain identifier (letters, digits, `_`, not starting with a digit)?
+fn is_identifier(s: &str) -> bool {
+    s.chars()
+        .next()
+        .is_some_and(|c| c.is_alphabetic() || c == '_')
+        && s.chars().all(|c| c.is_alphanumeric() || c == '_')
+}
+
+/// Does `src` need more lines before it can be evaluated: a bracket, a block comment or a
+/// back-tick string still open, or a string continued with a trailing `\`?
+///
+/// Brackets inside strings, character literals and comments do not count. A closing bracket
+/// that matches nothing makes the input complete, so that Rhai reports the error instead of
+/// the prompt waiting for ever.
+pub fn is_incomplete(src: &str) -> bool {
+    /// What is open at a point of the scan.
+    enum Open {
+        /// `(`, `[` or `{` (and `#{`, whose `{` is the bracket).
+        Bracket(char),
+        /// A back-tick string.
+        Backtick,
+        /// A `${ ... }` interpolation inside a back-tick string.
+        Interp,
+    }
+    let mut stack: Vec<Open> = Vec::new();
+    let mut it = src.chars().peekable();
+    while let Some(c) = it.next() {
+        if matches!(stack.last(), Some(Open::Backtick)) {
+            match c {
+                '`' => {
+                    stack.pop();
+                }
+                '$' if it.peek() == Some(&'{') => {
+                    it.next();
+                    stack.push(Open::Interp);
+                }
+                _ => {}
+            }
+            continue;
+        }
+        match c {
+            '"' | '\'' => {
+                // A string or character literal ends at its quote or at a line end; a `\`
+                // escapes the next character (a `\` before the line end continues it).
+                let mut continued = false;
+                loop {
+                    match it.next() {
+                        None => return continued,
+                        Some('\\') => {
+                            continued = it.next().is_none_or(|n| n == '\n');
+                        }
+                        Some(q) if q == c => break,
+                        Some('\n') => break,
+                        Some(_) => continued = false,
+                    }
+                }
+            }
+            '`' => stack.push(Open::Backtick),
+            '/' if it.peek() == Some(&'/') => {
+                for n in it.by_ref() {
+                    if n == '\n' {
+                        break;
+                    }
+                }
+            }
+            '/' if it.peek() == Some(&'*') => {
+                // Block comments nest in Rhai.
+                it.next();
+                let mut depth = 1;
+                while depth > 0 {
+                    match it.next() {
+                        None => return true,
+                        Some('*') if it.peek() == Some(&'/') => {
+                            it.next();
+                            depth -= 1;
+                        }
+                        Some('/') if it.peek() == Some(&'*') => {
+                            it.next();
+                            depth += 1;
+                        }
+                        Some(_) => {}
+                    }
+                }
+            }
+            '(' | '[' | '{' => stack.push(Open::Bracket(c)),
+            ')' | ']' | '}' => {
+                let opener = match c {
+                    ')' => '(',
+                    ']' => '[',
+                    _ => '{',
+                };
+                match stack.last() {
+                    Some(Open::Bracket(o)) if *o == opener => {}
+                    Some(Open::Interp) if c == '}' => {}
+                    _ => return false,
+                }
+                stack.pop();
+            }
+            _ => {}
+        }
+    }
+    !stack.is_empty()
+}
+
+/// Tab completion: the start of the word before `pos` in `line` and the `names` it can
+/// become. After a `.` only function names are offered (methods), not keywords. An empty
+/// word offers nothing, so that Tab on a blank line does not list everything.
+pub fn complete_word(names: &[String], line: &str, pos: usize) -> (usize, Vec<String>) {
+    let before = &line[..pos];
+    let start = before
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| c.is_alphanumeric() || *c == '_')
+        .last()
+        .map_or(pos, |(i, _)| i);
+    let word = &before[start..];
+    if word.is_empty() {
+        return (pos, Vec::new());
+    }
+    let method = before[..start].ends_with('.');
+    let hits = names
+        .iter()
+        .filter(|n| n.starts_with(word))
+        .filter(|n| !(method && KEYWORDS.contains(&n.as_str())))
+        .cloned()
+        .collect();
+    (start, hits)
+}
+
+/// The text printed for a value: nothing for `()`, strings as they are (so that `help()`
+/// reads well), anything else as Rhai displays it.
+pub fn show(v: &Dynamic) -> Option<String> {
+    if v.is_unit() {
+        None
+    } else if let Ok(s) = v.clone().into_string() {
+        Some(s)
+    } else {
+        Some(v.to_string())
+    }
+}
+
+/// The rustyline helper: completion from the session's names, multi-line validation.
+struct Helper {
+    names: Vec<String>,
+}
+
+impl Completer for Helper {
+    type Candidate = String;
+
+    fn complete(
+        &self,
+        line: &str,
+        pos: usize,
+        _ctx: &Context<'_>,
+    ) -> rustyline::Result<(usize, Vec<String>)> {
+        Ok(complete_word(&self.names, line, pos))
+    }
+}
+
+impl Validator for Helper {
+    fn validate(&self, ctx: &mut ValidationContext) -> rustyline::Result<ValidationResult> {
+        Ok(if is_incomplete(ctx.input()) {
+            ValidationResult::Incomplete
+        } else {
+            ValidationResult::Valid(None)
+        })
+    }
+}
+
+impl Hinter for Helper {
+    type Hint = String;
+}
+
+impl Highlighter for Helper {}
+
+impl rustyline::Helper for Helper {}
+
+/// The history file: `$STAYRAIL_HISTORY`, else `~/.stayrail_history` (none without a home).
+fn history_path() -> Option<PathBuf> {
+    std::env::var_os("STAYRAIL_HISTORY")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".stayrail_history")))
+}
+
+/// SIGINT outside the line editor (while an input runs): ask the analysis to stop; a second
+/// Ctrl-C before it has stopped quits, for code that never checks the flag.
+fn on_ctrl_c() {
+    if interrupt::requested() {
+        eprintln!("\nstayrail: second Ctrl-C, quitting");
+        std::process::exit(130);
+    }
+    interrupt::request();
+    eprintln!("\n^C: stopping at the next check (Ctrl-C again quits)");
+}
+
+/// Run the REPL until the user leaves it (Ctrl-D). Files are written under `out/`.
 pub fn run() -> ExitCode {
-    eprintln!("stayrail REPL: not built yet");
-    ExitCode::FAILURE
+    let mut session = Session::new(ScriptEnv::new("out", Some(PathBuf::from("."))));
+    // While the editor reads a line, rustyline installs its own SIGINT handler (Ctrl-C then
+    // clears the line) and restores this one afterwards, so this one fires only while an
+    // input is being evaluated.
+    if let Err(e) = ctrlc::set_handler(on_ctrl_c) {
+        eprintln!("warning: Ctrl-C will not stop a running analysis: {e}");
+    }
+    let config = Config::builder()
+        .auto_add_history(false)
+        .history_ignore_space(true)
+        .completion_type(CompletionType::List)
+        .build();
+    let mut ed: Editor<Helper, DefaultHistory> = match Editor::with_config(config) {
+        Ok(ed) => ed,
+        Err(e) => {
+            eprintln!("stayrail: cannot start the line editor: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    ed.set_helper(Some(Helper {
+        names: session.names(),
+    }));
+    let history = history_path();
+    if let Some(h) = &history {
+        // A missing history file is normal on first use.
+        let _ = ed.load_history(h);
+    }
+    let mut history_warned = false;
+    println!(
+        "stayrail {} - help() lists the functions, help(\"name\") shows one; Ctrl-D quits",
+        env!("CARGO_PKG_VERSION")
+    );
+    // Lines gathered while the input is incomplete. On a terminal the validator already
+    // gathers them in the editor; this covers piped input, which is read line by line.
+    let mut pending = String::new();
+    loop {
+        let prompt = if pending.is_empty() {
+            "stayrail> "
+        } else {
+            "      ..> "
+        };
+        let src = match ed.readline(prompt) {
+            Ok(line) => {
+                pending.push_str(&line);
+                if is_incomplete(&pending) {
+                    pending.push('\n');
+                    continue;
+                }
+                std::mem::take(&mut pending)
+            }
+            Err(ReadlineError::Interrupted) => {
+                pending.clear();
+                continue;
+            }
+            Err(ReadlineError::Eof) if pending.trim().is_empty() => break,
+            // End of piped input inside an open bracket: evaluate it to report the error.
+            Err(ReadlineError::Eof) => std::mem::take(&mut pending),
+            Err(e) => {
+                eprintln!("stayrail: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        if src.trim().is_empty() {
+            continue;
+        }
+        let _ = ed.add_history_entry(src.as_str());
+        if let Some(h) = &history {
+            if let Err(e) = ed.save_history(h) {
+                if !history_warned {
+                    eprintln!("warning: cannot save the history to {}: {e}", h.display());
+                    history_warned = true;
+                }
+            }
+        }
+        interrupt::clear();
+        match session.eval(&src) {
+            Ok(v) => {
+                if let Some(s) = show(&v) {
+                    println!("{s}");
+                }
+            }
+            Err(e) => eprintln!("{}", session.describe(&src, &e)),
+        }
+        interrupt::clear();
+        if let Some(h) = ed.helper_mut() {
+            h.names = session.names();
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn session() -> Session {
+        let out = std::env::temp_dir().join(format!("stayrail-repl-{}", std::process::id()));
+        Session::new(ScriptEnv::new(out, None))
+    }
+
+    fn ok(s: &mut Session, src: &str) -> Dynamic {
+        s.eval(src)
+            .unwrap_or_else(|e| panic!("{src}: {}", s.describe(src, &e)))
+    }
+
+    /// Evaluate an input that must succeed and whose value does not matter.
+    fn exec(s: &mut Session, src: &str) {
+        let _ = ok(s, src);
+    }
+
+    fn err(s: &mut Session, src: &str) -> String {
+        match s.eval(src) {
+            Ok(v) => panic!("{src} gave {v} instead of an error"),
+            Err(e) => s.describe(src, &e),
+        }
+    }
+
+    #[test]
+    fn the_scope_is_kept_across_inputs() {
+        let mut s = session();
+        assert!(ok(&mut s, "let a = 2;").is_unit());
+        assert_eq!(ok(&mut s, "a * 3").as_int().unwrap(), 6);
+        exec(&mut s, "a += 1;");
+        assert_eq!(ok(&mut s, "a").as_int().unwrap(), 3);
+        exec(&mut s, "fn f(x) { x + 1 }");
+        assert_eq!(ok(&mut s, "f(2)").as_int().unwrap(), 3);
+        // Redefining a function replaces it; earlier ones stay.
+        exec(&mut s, "fn g() { 10 } fn f(x) { x + 2 }");
+        assert_eq!(ok(&mut s, "f(2) + g()").as_int().unwrap(), 14);
+        // A statement runs once: it is not repeated by later inputs.
+        exec(&mut s, "let n = 0;");
+        exec(&mut s, "n += 1;");
+        exec(&mut s, "let z = 0;");
+        assert_eq!(ok(&mut s, "n").as_int().unwrap(), 1);
+        // A failing input keeps the scope usable.
+        assert_eq!(
+            err(&mut s, "let q = nope();"),
+            "error: Function not found: nope ()\n 1 | let q = nope();\n   |         ^"
+        );
+        assert_eq!(ok(&mut s, "a").as_int().unwrap(), 3);
+        let names = s.names();
+        for n in ["a", "f", "g", "help", "plot", "kmh", "let", "len"] {
+            assert!(
+                names.iter().any(|x| x == n),
+                "{n} missing from completion names"
+            );
+        }
+    }
+
+    #[test]
+    fn errors_show_the_line_and_a_caret() {
+        let mut s = session();
+        assert_eq!(
+            err(&mut s, "let x = 1;\nlet y = x + nope(2);"),
+            "error: Function not found: nope (i64)\n 2 | let y = x + nope(2);\n   |             ^"
+        );
+        assert_eq!(
+            err(&mut s, "kmh(\"a\")"),
+            "error: kmh: speed must be a number, got string\n 1 | kmh(\"a\")\n   | ^"
+        );
+        assert_eq!(
+            err(&mut s, "let = 3;"),
+            "error: Syntax error: Expecting name of a variable\n 1 | let = 3;\n   |     ^"
+        );
+        // Inside a function defined by an earlier input: that input's line is shown.
+        exec(&mut s, "fn speed(v) {\n  kmh(v)\n}");
+        assert_eq!(
+            err(&mut s, "speed(\"fast\")"),
+            "error: kmh: speed must be a number, got string\n  in fn speed, defined by an earlier input:\n 2 |   kmh(v)\n   |   ^"
+        );
+    }
+
+    #[test]
+    fn the_validator_ignores_brackets_in_strings_and_comments() {
+        for complete in [
+            "let a = 1;",
+            "let s = \"(\";",
+            "let s = \"a\\\"(\";",
+            "let c = '(';",
+            "let c = '\\'';",
+            "1 // (",
+            "/* { */ 1",
+            "/* /* { */ */ 1",
+            "fn f(x) {\n  x + 1\n}",
+            "let m = #{ a: [1, 2], b: \"}\" };",
+            "`a ${ #{a: 1}.a } b`",
+            ")",
+            "(]",
+            "",
+        ] {
+            assert!(!is_incomplete(complete), "{complete:?} taken as incomplete");
+        }
+        for incomplete in [
+            "fn f(x) {",
+            "[1, 2",
+            "plot(#{ file: \"a.png\",",
+            "let s = \")\"; (",
+            "/* {",
+            "/* /* */",
+            "`a ${ [1, 2",
+            "`open back-tick string",
+            "let s = \"continued \\",
+        ] {
+            assert!(
+                is_incomplete(incomplete),
+                "{incomplete:?} taken as complete"
+            );
+        }
+    }
+
+    #[test]
+    fn completion_offers_functions_keywords_and_methods() {
+        let s = session();
+        let names = s.names();
+        assert_eq!(
+            complete_word(&names, "hel", 3),
+            (0, vec!["help".to_string()])
+        );
+        assert_eq!(
+            complete_word(&names, "let v = 36.km", 13),
+            (11, vec!["kmh".to_string()])
+        );
+        assert_eq!(complete_word(&names, "whi", 3).1, vec!["while".to_string()]);
+        // After a dot, keywords are not methods.
+        assert!(complete_word(&names, "x.whi", 5).1.is_empty());
+        assert!(complete_word(&names, "let a = ", 8).1.is_empty());
+        // The cursor may be inside the line.
+        assert_eq!(
+            complete_word(&names, "pl(1)", 2),
+            (0, vec!["plot".to_string()])
+        );
+    }
+
+    #[test]
+    fn values_are_shown_plainly() {
+        assert_eq!(show(&Dynamic::UNIT), None);
+        assert_eq!(show(&Dynamic::from("a\nb")), Some("a\nb".into()));
+        assert_eq!(show(&Dynamic::from_int(3)), Some("3".into()));
+    }
 }
