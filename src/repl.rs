@@ -19,6 +19,7 @@ use rustyline::history::DefaultHistory;
 use rustyline::validate::{ValidationContext, ValidationResult, Validator};
 use rustyline::{CompletionType, Config, Context, Editor};
 use std::collections::HashMap;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -385,7 +386,7 @@ fn on_ctrl_c() {
         std::process::exit(130);
     }
     interrupt::request();
-    eprintln!("\n^C: stopping at the next check (Ctrl-C again quits)");
+    eprintln!("\nstopping at the next check (Ctrl-C again quits)");
 }
 
 /// Run the REPL until the user leaves it (Ctrl-D). Files are written under `out/`.
@@ -412,41 +413,27 @@ pub fn run() -> ExitCode {
     ed.set_helper(Some(Helper {
         names: session.names(),
     }));
-    let history = history_path();
+    // Piped input (a script fed to the REPL) does not go into the user's history.
+    let interactive = std::io::stdin().is_terminal();
+    let history = history_path().filter(|_| interactive);
     if let Some(h) = &history {
         // A missing history file is normal on first use.
         let _ = ed.load_history(h);
     }
     let mut history_warned = false;
-    println!(
-        "stayrail {} - help() lists the functions, help(\"name\") shows one; Ctrl-D quits",
-        env!("CARGO_PKG_VERSION")
-    );
-    // Lines gathered while the input is incomplete. On a terminal the validator already
-    // gathers them in the editor; this covers piped input, which is read line by line.
-    let mut pending = String::new();
+    if interactive {
+        println!(
+            "stayrail {} - help() lists the functions, help(\"name\") shows one; Ctrl-D quits",
+            env!("CARGO_PKG_VERSION")
+        );
+    }
     loop {
-        let prompt = if pending.is_empty() {
-            "stayrail> "
-        } else {
-            "      ..> "
-        };
-        let src = match ed.readline(prompt) {
-            Ok(line) => {
-                pending.push_str(&line);
-                if is_incomplete(&pending) {
-                    pending.push('\n');
-                    continue;
-                }
-                std::mem::take(&mut pending)
-            }
-            Err(ReadlineError::Interrupted) => {
-                pending.clear();
-                continue;
-            }
-            Err(ReadlineError::Eof) if pending.trim().is_empty() => break,
-            // End of piped input inside an open bracket: evaluate it to report the error.
-            Err(ReadlineError::Eof) => std::mem::take(&mut pending),
+        // The validator makes the editor gather lines while brackets are open, also when
+        // the input is piped (read line by line).
+        let src = match ed.readline("stayrail> ") {
+            Ok(src) => src,
+            Err(ReadlineError::Interrupted) => continue,
+            Err(ReadlineError::Eof) => break,
             Err(e) => {
                 eprintln!("stayrail: {e}");
                 return ExitCode::FAILURE;

@@ -1,0 +1,113 @@
+//! The `stayrail` binary as a user meets it: `run` with good and bad scripts, `doc`, and the
+//! REPL fed from a pipe.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// A fresh, empty folder for one test.
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("stayrail-cli-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Run `stayrail ARGS` in `dir`, with `stdin` piped in.
+fn stayrail(dir: &Path, args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8(b.to_vec()).unwrap()
+}
+
+#[test]
+fn a_failing_script_reports_file_line_and_column() {
+    let dir = scratch("bad");
+    std::fs::write(dir.join("bad.rhai"), "let a = 1;\nlet v = kmh(\"fast\");\n").unwrap();
+    let out = stayrail(&dir, &["run", "bad.rhai"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "bad.rhai:2:9: kmh: speed must be a number, got string\n"
+    );
+    std::fs::write(dir.join("syntax.rhai"), "let x = 1;\n  let = 2;\n").unwrap();
+    let out = stayrail(&dir, &["run", "syntax.rhai"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "syntax.rhai:2:7: Syntax error: Expecting name of a variable\n"
+    );
+    let out = stayrail(&dir, &["run", "missing.rhai"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "missing.rhai: No such file or directory (os error 2)\n"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_good_script_writes_its_plot_into_the_out_folder() {
+    let dir = scratch("good");
+    std::fs::write(
+        dir.join("good.rhai"),
+        r#"let v = [];
+for k in [0, 60, 120, 180] { v.push(kmh(k)); }
+print(`v = ${v[2]}`);
+plot(#{ file: "plots/speed.png", title: "Speed", x_label: "km/h", y_label: "m/s",
+        series: [#{ name: "v", x: [0, 60, 120, 180], y: v }] });
+"#,
+    )
+    .unwrap();
+    let out = stayrail(&dir, &["run", "good.rhai", "--out", "results"], "");
+    assert_eq!(text(&out.stderr), "");
+    assert!(out.status.success());
+    assert_eq!(text(&out.stdout), "v = 33.333333333333336\n");
+    let png = std::fs::read(dir.join("results/plots/speed.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    // Default size 1200 x 800, from the IHDR chunk.
+    assert_eq!(&png[16..24], &[0, 0, 4, 176, 0, 0, 3, 32]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn doc_prints_every_function_with_its_example() {
+    let dir = scratch("doc");
+    let out = stayrail(&dir, &["doc"], "");
+    assert!(out.status.success());
+    let doc = text(&out.stdout);
+    assert!(doc.contains("## kmh(v) -> m/s\n\nConvert a speed in km/h to m/s"));
+    assert!(doc.contains("```rhai\nlet v = kmh(120);"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_repl_keeps_its_scope_and_reports_errors_with_a_caret() {
+    let dir = scratch("repl");
+    let input = "let a = 2;\na * 3\nfn f(x) {\n  let s = \"}\";\n  x + 1\n}\nf(a)\nlet b = f(nope);\nhelp(\"kmh\")\n";
+    let out = stayrail(&dir, &[], input);
+    assert!(out.status.success());
+    let stdout = text(&out.stdout);
+    assert!(stdout.starts_with("6\n3\nkmh(v) -> m/s\n"), "{stdout}");
+    assert_eq!(
+        text(&out.stderr),
+        "error: Variable not found: nope\n 1 | let b = f(nope);\n   |           ^\n"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
