@@ -8,9 +8,9 @@
 //! terminal.
 
 use crate::interrupt;
-use crate::script::run::innermost;
+use crate::script::run::{innermost, module_file, module_of};
 use crate::script::{create_engine, ScriptEnv};
-use rhai::{Dynamic, Engine, EvalAltResult, Scope, AST};
+use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope, AST};
 use rustyline::completion::Completer;
 use rustyline::error::ReadlineError;
 use rustyline::highlight::Highlighter;
@@ -73,12 +73,14 @@ pub struct Session {
     fn_text: HashMap<String, String>,
     /// Registered function names (documented ones and the standard library), sorted.
     registered: Vec<String>,
+    /// Where scripts write and import from (to find a module's file for an error).
+    env: ScriptEnv,
 }
 
 impl Session {
     /// A session whose scripts write under `env.out_dir`.
     pub fn new(env: ScriptEnv) -> Self {
-        let (engine, docs) = create_engine(env);
+        let (engine, docs) = create_engine(env.clone());
         let mut registered: Vec<String> = docs.iter().map(|d| d.name.to_string()).collect();
         // Every registered function (also undocumented ones and Rhai's standard library):
         // signatures read `name(a: T, ...) -> R`; keep plain identifiers only (no operators,
@@ -99,6 +101,7 @@ impl Session {
             lib: AST::empty(),
             fn_text: HashMap::new(),
             registered,
+            env,
         }
     }
 
@@ -116,6 +119,15 @@ impl Session {
             .engine
             .eval_ast_with_scope::<Dynamic>(&mut self.scope, &self.lib);
         self.lib.clear_statements();
+        // A module imported at top level stays available to later inputs (an `import` is
+        // otherwise forgotten when its input ends). The resolver caches modules, so this
+        // does not run the module again.
+        for (path, name) in imports(src) {
+            let resolver = self.engine.module_resolver();
+            if let Ok(m) = resolver.resolve(&self.engine, None, &path, Position::NONE) {
+                self.engine.register_static_module(name, m);
+            }
+        }
         result
     }
 
@@ -126,17 +138,34 @@ impl Session {
             return "interrupted by the user".into();
         }
         let (pos, msg) = innermost(err);
-        let (text, in_fn) = self.source_of(err, src, None);
+        let (text, note) = match module_of(err) {
+            Some(m) => {
+                let file = module_file(&self.env, &m);
+                let note = format!(
+                    "in module {}:",
+                    file.as_ref().map_or(m, |f| f.display().to_string())
+                );
+                (
+                    file.and_then(|f| std::fs::read_to_string(f).ok()),
+                    Some(note),
+                )
+            }
+            None => {
+                let (text, in_fn) = self.source_of(err, src, None);
+                let note = in_fn.map(|f| format!("in fn {f}, defined by an earlier input:"));
+                (text.map(str::to_string), note)
+            }
+        };
         let mut out = format!("error: {msg}");
+        if let Some(note) = note {
+            out.push_str(&format!("\n  {note}"));
+        }
         let (Some(text), Some(line)) = (text, pos.line()) else {
             return out;
         };
         let Some(code) = text.lines().nth(line - 1) else {
             return out;
         };
-        if let Some(name) = in_fn {
-            out.push_str(&format!("\n  in fn {name}, defined by an earlier input:"));
-        }
         let num = line.to_string();
         let pad = " ".repeat(num.len());
         out.push_str(&format!("\n {num} | {code}"));
@@ -152,10 +181,10 @@ impl Session {
         out
     }
 
-    /// The text that the innermost position of `err` refers to, following the same path
-    /// as [`innermost`]: this input, or the earlier input that defined the function in
-    /// which the error happened (named in the second value when it is not this input);
-    /// `None` when it lies in an imported module's file.
+    /// The text that the innermost position of `err` (not in a module) refers to, following
+    /// the same path as [`innermost`]: this input, or the earlier input that defined the
+    /// function in which the error happened (named in the second value when it is not this
+    /// input).
     fn source_of<'s>(
         &'s self,
         err: &EvalAltResult,
@@ -174,9 +203,6 @@ impl Session {
                     None => (None, None),
                 }
             }
-            EvalAltResult::ErrorInModule(_, inner, _) if !innermost(inner).0.is_none() => {
-                (None, None)
-            }
             _ => (Some(text), in_fn),
         }
     }
@@ -192,6 +218,24 @@ impl Session {
         v.dedup();
         v
     }
+}
+
+/// The `import "path" as name` statements that begin a line of `src`, as (path, name).
+fn imports(src: &str) -> Vec<(String, String)> {
+    src.lines()
+        .filter_map(|line| {
+            let rest = line.trim_start().strip_prefix("import")?.trim_start();
+            let (path, rest) = rest.strip_prefix('"')?.split_once('"')?;
+            let rest = rest.trim_start().strip_prefix("as")?;
+            let name: String = rest
+                .trim_start()
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            (rest.starts_with(char::is_whitespace) && is_identifier(&name))
+                .then(|| (path.to_string(), name))
+        })
+        .collect()
 }
 
 /// Is `s` a plain identifier (letters, digits, `_`, not starting with a digit)?
@@ -547,6 +591,32 @@ mod tests {
             err(&mut s, "speed(\"fast\")"),
             "error: kmh: speed must be a number, got string\n  in fn speed, defined by an earlier input:\n 2 |   kmh(v)\n   |   ^"
         );
+    }
+
+    #[test]
+    fn modules_stay_imported_and_their_errors_show_the_module_line() {
+        let dir = std::env::temp_dir().join(format!("stayrail-repl-mod-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("units.rhai"), "fn speed(v) {\n    kmh(v)\n}\n").unwrap();
+        let mut s = Session::new(ScriptEnv::new(dir.join("out"), Some(dir.clone())));
+        let e = err(&mut s, "import \"units\" as u; u::speed(\"x\")");
+        assert_eq!(
+            e,
+            format!(
+                "error: kmh: speed must be a number, got string\n  in module {}:\n 2 |     kmh(v)\n   |     ^",
+                dir.join("units.rhai").display()
+            )
+        );
+        exec(&mut s, "import \"units\" as w;");
+        assert_eq!(ok(&mut s, "w::speed(36)").as_float().unwrap(), 10.0);
+        assert_eq!(
+            imports("import \"a/b\" as ab; 1\n  import \"c\" as c1\nimport \"d\" asx;\nlet i = 1;"),
+            vec![
+                ("a/b".to_string(), "ab".to_string()),
+                ("c".to_string(), "c1".to_string())
+            ]
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -63,6 +63,31 @@ fn a_failing_script_reports_file_line_and_column() {
 }
 
 #[test]
+fn an_error_inside_an_imported_module_is_located_in_the_module_file() {
+    let dir = scratch("module");
+    std::fs::write(dir.join("units.rhai"), "fn speed(v) {\n    kmh(v)\n}\n").unwrap();
+    std::fs::write(dir.join("broken.rhai"), "let x = 1;\nlet = 2;\n").unwrap();
+    std::fs::write(
+        dir.join("main.rhai"),
+        "import \"units\" as u;\nlet v = u::speed(\"fast\");\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("main2.rhai"), "import \"broken\" as b;\n").unwrap();
+    let out = stayrail(&dir, &["run", "main.rhai"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "units.rhai:2:5: kmh: speed must be a number, got string\n"
+    );
+    let out = stayrail(&dir, &["run", "main2.rhai"], "");
+    assert_eq!(
+        text(&out.stderr),
+        "broken.rhai:2:5: Syntax error: Expecting name of a variable\n"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_good_script_writes_its_plot_into_the_out_folder() {
     let dir = scratch("good");
     std::fs::write(

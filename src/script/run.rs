@@ -1,8 +1,8 @@
 //! Running a `.rhai` file: compile, evaluate, and report an error as `FILE:LINE:COL: message`.
 
-use super::{create_engine, ScriptEnv};
+use super::{create_engine, stdlib_dir, ScriptEnv};
 use rhai::{EvalAltResult, Position};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A script failure located in its file.
 #[derive(Debug)]
@@ -60,6 +60,38 @@ pub fn innermost(err: &EvalAltResult) -> (Position, String) {
     }
 }
 
+/// The module (its path as written in `import`) that holds the innermost position of `err`,
+/// or `None` when that position is in the script itself. Follows the same path as
+/// [`innermost`]: a call into a function of an imported module carries the module's name.
+pub fn module_of(err: &EvalAltResult) -> Option<String> {
+    match err {
+        EvalAltResult::ErrorInFunctionCall(_, source, inner, _)
+            if !innermost(inner).0.is_none() =>
+        {
+            module_of(inner).or_else(|| (!source.is_empty()).then(|| source.clone()))
+        }
+        EvalAltResult::ErrorInModule(name, inner, _) if !innermost(inner).0.is_none() => {
+            module_of(inner).or_else(|| Some(name.clone()))
+        }
+        _ => None,
+    }
+}
+
+/// The file that `import "name"` loads in `env`: next to the script first, then in the
+/// stdlib (the engine's resolvers, in their order; the extension is forced to `.rhai`).
+pub fn module_file(env: &ScriptEnv, name: &str) -> Option<PathBuf> {
+    let file = Path::new(name).with_extension("rhai");
+    if file.is_absolute() {
+        return Some(file).filter(|f| f.is_file());
+    }
+    env.script_dir
+        .iter()
+        .cloned()
+        .chain([stdlib_dir()])
+        .map(|dir| dir.join(&file))
+        .find(|f| f.is_file())
+}
+
 /// Run the script at `path` with output under `out_dir`.
 pub fn run_file(path: &Path, out_dir: &Path) -> Result<(), ScriptError> {
     let name = path.display().to_string();
@@ -70,10 +102,17 @@ pub fn run_file(path: &Path, out_dir: &Path) -> Result<(), ScriptError> {
     run_source(&name, &src, env)
 }
 
-/// Run script text `src` (named `name` in errors) in `env`.
+/// Run script text `src` (named `name` in errors) in `env`. An error inside an imported
+/// module is located in the module's file.
 pub fn run_source(name: &str, src: &str, env: ScriptEnv) -> Result<(), ScriptError> {
-    let (engine, _) = create_engine(env);
-    engine.run(src).map_err(|e| ScriptError {
-        message: locate(name, &e),
+    let (engine, _) = create_engine(env.clone());
+    engine.run(src).map_err(|e| {
+        let file = match module_of(&e) {
+            None => name.to_string(),
+            Some(m) => module_file(&env, &m).map_or(m, |f| f.display().to_string()),
+        };
+        ScriptError {
+            message: locate(&file, &e),
+        }
     })
 }
