@@ -287,6 +287,7 @@ fn draw<DB: DrawingBackend>(
     }
     if chart.series.len() > 1 || chart.series.iter().any(|s| !s.name.is_empty()) {
         cc.configure_series_labels()
+            .position(legend_corner(chart, &xr, &yr))
             .label_font(("sans-serif", px(20.0)))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
@@ -294,6 +295,38 @@ fn draw<DB: DrawingBackend>(
             .draw()?;
     }
     Ok(())
+}
+
+/// The corner of the plot where the legend hides the fewest data points: count the points
+/// in a box of a quarter of each range at every corner (upper right wins ties).
+fn legend_corner(
+    chart: &Chart,
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+) -> SeriesLabelPosition {
+    let quarter = |r: &std::ops::Range<f64>, v: f64| {
+        let t = (v - r.start) / (r.end - r.start);
+        (t < 0.25, t > 0.75)
+    };
+    // Upper right, upper left, lower right, lower left.
+    let mut n = [0usize; 4];
+    for s in &chart.series {
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            let ((left, right), (low, high)) = (quarter(xr, x), quarter(yr, y));
+            for (k, hit) in [high && right, high && left, low && right, low && left]
+                .into_iter()
+                .enumerate()
+            {
+                n[k] += usize::from(hit);
+            }
+        }
+    }
+    match (0..4).min_by_key(|&k| n[k]) {
+        Some(1) => SeriesLabelPosition::UpperLeft,
+        Some(2) => SeriesLabelPosition::LowerRight,
+        Some(3) => SeriesLabelPosition::LowerLeft,
+        _ => SeriesLabelPosition::UpperRight,
+    }
 }
 
 /// Encode an RGB8 buffer as PNG bytes.
@@ -467,6 +500,35 @@ mod tests {
         assert_eq!(padded_range([-5.0, -5.0].into_iter()), -5.5..-4.5);
         let r = padded_range([f64::MAX, -f64::MAX].into_iter());
         assert!(r.start.is_finite() && r.end.is_finite() && r.start < r.end);
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_data_is_not() {
+        let chart = |x: Vec<f64>, y: Vec<f64>| Chart {
+            series: vec![Series::line("a", x, y)],
+            ..Chart::default()
+        };
+        let corner = |c: &Chart| {
+            let xr = padded_range(c.series[0].x.iter().copied());
+            let yr = padded_range(c.series[0].y.iter().copied());
+            legend_corner(c, &xr, &yr)
+        };
+        let rising: Vec<f64> = (0..=10).map(f64::from).collect();
+        let falling: Vec<f64> = rising.iter().map(|v| 10.0 - v).collect();
+        assert!(matches!(
+            corner(&chart(rising.clone(), rising.clone())),
+            SeriesLabelPosition::UpperLeft
+        ));
+        assert!(matches!(
+            corner(&chart(rising.clone(), falling)),
+            SeriesLabelPosition::UpperRight
+        ));
+        // A sagging deck line: the top corners are taken, the bottom ones are free.
+        let sag: Vec<f64> = rising.iter().map(|v| -(v * (10.0 - v))).collect();
+        assert!(matches!(
+            corner(&chart(rising, sag)),
+            SeriesLabelPosition::LowerRight
+        ));
     }
 
     #[test]
