@@ -7,6 +7,7 @@
 
 pub mod model_api;
 pub mod opts;
+pub mod plot_api;
 pub mod run;
 
 use crate::Error;
@@ -149,7 +150,9 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
     });
     let mut resolvers = rhai::module_resolvers::ModuleResolversCollection::new();
     if let Some(dir) = &env.script_dir {
-        resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(dir));
+        resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
+            dir,
+        ));
     }
     resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
         stdlib_dir(),
@@ -171,6 +174,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
     model_api::register(api);
+    plot_api::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

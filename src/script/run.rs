@@ -1,8 +1,8 @@
 //! Running a `.rhai` file: compile, evaluate, and report an error as `FILE:LINE:COL: message`.
 
-use super::{create_engine, ScriptEnv};
+use super::{create_engine, stdlib_dir, ScriptEnv};
 use rhai::{EvalAltResult, Position};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A script failure located in its file.
 #[derive(Debug)]
@@ -60,6 +60,38 @@ pub fn innermost(err: &EvalAltResult) -> (Position, String) {
     }
 }
 
+/// The module (its path as written in `import`) that holds the innermost position of `err`,
+/// or `None` when that position is in the script itself. Follows the same path as
+/// [`innermost`]: a call into a function of an imported module carries the module's name.
+pub fn module_of(err: &EvalAltResult) -> Option<String> {
+    match err {
+        EvalAltResult::ErrorInFunctionCall(_, source, inner, _)
+            if !innermost(inner).0.is_none() =>
+        {
+            module_of(inner).or_else(|| (!source.is_empty()).then(|| source.clone()))
+        }
+        EvalAltResult::ErrorInModule(name, inner, _) if !innermost(inner).0.is_none() => {
+            module_of(inner).or_else(|| Some(name.clone()))
+        }
+        _ => None,
+    }
+}
+
+/// The file that `import "name"` loads in `env`: next to the script first, then in the
+/// stdlib (the engine's resolvers, in their order; the extension is forced to `.rhai`).
+pub fn module_file(env: &ScriptEnv, name: &str) -> Option<PathBuf> {
+    let file = Path::new(name).with_extension("rhai");
+    if file.is_absolute() {
+        return Some(file).filter(|f| f.is_file());
+    }
+    env.script_dir
+        .iter()
+        .cloned()
+        .chain([stdlib_dir()])
+        .map(|dir| dir.join(&file))
+        .find(|f| f.is_file())
+}
+
 /// Run the script at `path` with output under `out_dir`.
 pub fn run_file(path: &Path, out_dir: &Path) -> Result<(), ScriptError> {
     let name = path.display().to_string();
@@ -78,7 +110,7 @@ pub fn run_file_captured(path: &Path, out_dir: &Path) -> Result<String, ScriptEr
         message: format!("{name}: {e}"),
     })?;
     let env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf));
-    let (mut engine, _) = create_engine(env);
+    let (mut engine, _) = create_engine(env.clone());
     let out = std::sync::Arc::new(std::sync::Mutex::new(String::new()));
     let sink = out.clone();
     engine.on_print(move |s| {
@@ -86,17 +118,25 @@ pub fn run_file_captured(path: &Path, out_dir: &Path) -> Result<String, ScriptEr
         o.push_str(s);
         o.push('\n');
     });
-    engine.run(&src).map_err(|e| ScriptError {
-        message: locate(&name, &e),
-    })?;
+    engine.run(&src).map_err(|e| located(&name, &env, &e))?;
     let text = out.lock().unwrap_or_else(|e| e.into_inner()).clone();
     Ok(text)
 }
 
-/// Run script text `src` (named `name` in errors) in `env`.
+/// Run script text `src` (named `name` in errors) in `env`. An error inside an imported
+/// module is located in the module's file.
 pub fn run_source(name: &str, src: &str, env: ScriptEnv) -> Result<(), ScriptError> {
-    let (engine, _) = create_engine(env);
-    engine.run(src).map_err(|e| ScriptError {
-        message: locate(name, &e),
-    })
+    let (engine, _) = create_engine(env.clone());
+    engine.run(src).map_err(|e| located(name, &env, &e))
+}
+
+/// The error located in the script `name`, or in the imported module where it arose.
+fn located(name: &str, env: &ScriptEnv, e: &EvalAltResult) -> ScriptError {
+    let file = match module_of(e) {
+        None => name.to_string(),
+        Some(m) => module_file(env, &m).map_or(m, |f| f.display().to_string()),
+    };
+    ScriptError {
+        message: locate(&file, e),
+    }
 }
