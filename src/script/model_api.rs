@@ -529,7 +529,7 @@ pub fn register(api: &mut Api) {
         doc(
             "m.shape(#{ nodes, cables, tol, max_iter, steps }) -> #{ iterations, max_disp, tensions }",
             "The zero-displacement initial-shape method (Zhu et al. 2019): find the initial force P0 of each cable (one unknown per cable) so that under self-weight each listed deck anchor node has |uz| ≤ tol (m, default 1e-4). nodes: the deck anchor nodes; cables: the cable tensioned for each node, in the same order (default: every cable in creation order). The model's cable tensions are updated and the self-weight state becomes the reference state. max_iter default 20, steps (load increments of each static solution) default 5.",
-            "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 0.002, iz: 0.01, j: 0.003 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(30, 0, 0);\nlet t = m.node(0, 0, 20);\nm.fix(a, \"all\");\nm.fix(t, \"all\");\nm.beam(a, b, steel, s);\nlet c = m.cable(t, b, #{ e: 1.95e11, area: 0.003, tension: 1e5, segments: 6 });\nm.gravity(9.81);\nlet r = m.shape(#{ nodes: [b], cables: [c], tol: 1e-5 });\nprint(r);",
+            "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 0.002, iz: 0.01, j: 0.003, extra_mass: 2000 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(30, 0, 0);\nlet t = m.node(0, 0, 20);\nm.fix(a, \"all\");\nm.fix(t, \"all\");\nm.beam(a, b, steel, s);\nlet c = m.cable(t, b, #{ e: 1.95e11, area: 0.003, tension: 4e5, segments: 6 });\nm.gravity(9.81);\nlet r = m.shape(#{ nodes: [b], cables: [c], tol: 1e-5 });\nprint(r);",
         ),
     )
     .register_into_engine(api.engine, |m: &mut ModelRef, o: Map| -> Rr<Map> {

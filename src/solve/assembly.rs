@@ -321,6 +321,37 @@ impl Assembler {
                 self.scatter(&self.elems[id], state, &k, v);
             }
         }
+        if let Some(v) = values {
+            self.constraint_stiffness(state, fnode, v);
+        }
+    }
+
+    /// The geometric stiffness of the rigid links: a slave force `F` acts on its master
+    /// through the rotating offset `r`, `M = r × F`, so `δM = S(F)·S(r)·δθ_m` (symmetric part
+    /// added to the master's rotational block).
+    fn constraint_stiffness(&self, state: &State, fnode: &[NodeVec], values: &mut [f64]) {
+        let skew = |a: &[f64; 3]| [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
+        let mut k = SMatrix::<f64, 12, 12>::zeros();
+        for (n, nd) in self.dofs.nodes.iter().enumerate() {
+            let NodeDofs::Slave { master, offset } = *nd else {
+                continue;
+            };
+            let f = [fnode[n][0], fnode[n][1], fnode[n][2]];
+            if f == [0.0; 3] {
+                continue;
+            }
+            let r = rotated_offset(&state.rot[master], &offset);
+            let (sf, sr) = (skew(&f), skew(&r));
+            k.fill(0.0);
+            for i in 0..3 {
+                for j in 0..3 {
+                    let fr: f64 = (0..3).map(|l| sf[i][l] * sr[l][j]).sum();
+                    let rf: f64 = (0..3).map(|l| sr[i][l] * sf[l][j]).sum();
+                    k[(3 + i, 3 + j)] = 0.5 * (fr + rf);
+                }
+            }
+            self.scatter(&self.node_maps[master], state, &k, values);
+        }
     }
 
     /// Assemble the mass matrix (upper triangle, zeroed first): consistent beam mass, lumped
@@ -415,6 +446,27 @@ impl Assembler {
         self.follow_masters(state);
     }
 
+    /// Component `d` (0–5) of node `n`'s motion in an equation-space vector `x` (an
+    /// increment, a mode shape, a sensitivity): zero where fixed or absent, and for a
+    /// rigid-link slave the motion its master gives it (`x_m + θ_m × r` for translations).
+    pub fn node_component(&self, state: &State, x: &[f64], n: usize, d: usize) -> f64 {
+        let own = |eq: &[usize; 6], k: usize| if eq[k] == NONE { 0.0 } else { x[eq[k]] };
+        match self.dofs.nodes[n] {
+            NodeDofs::Own(eq) => own(&eq, d),
+            NodeDofs::Slave { master, offset } => {
+                let NodeDofs::Own(eq) = self.dofs.nodes[master] else {
+                    return 0.0;
+                };
+                if d >= 3 {
+                    return own(&eq, d);
+                }
+                let r = rotated_offset(&state.rot[master], &offset);
+                let (e1, e2) = ((d + 1) % 3, (d + 2) % 3);
+                own(&eq, d) + own(&eq, 3 + e1) * r[e2] - own(&eq, 3 + e2) * r[e1]
+            }
+        }
+    }
+
     /// Place every rigid-link slave where its master puts it: `u_s = u_m + (R_m − I)·r0`.
     pub fn follow_masters(&self, state: &mut State) {
         for (n, nd) in self.dofs.nodes.iter().enumerate() {
@@ -497,4 +549,121 @@ pub fn element_response(
 /// Rotate a slave's offset with its master: `R_m · (x_s − x_m)`.
 pub fn rotated_offset(rot: &M3<f64>, offset: &[f64; 3]) -> [f64; 3] {
     mat_vec(rot, offset)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::cable::StaySpec;
+    use crate::model::{Material, Section};
+
+    /// A beam with a rigid-link offset anchor, a stay to it and a spring.
+    fn model() -> Model {
+        let mut m = Model::new();
+        let mat = m
+            .add_material(Material {
+                e: 2e11,
+                nu: 0.3,
+                rho: 7850.0,
+            })
+            .unwrap();
+        let sec = m
+            .add_section(Section {
+                a: 0.05,
+                iy: 2e-3,
+                iz: 3e-3,
+                j: 1e-3,
+                ip: 5e-3,
+                extra_mass: 0.0,
+            })
+            .unwrap();
+        let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+        let b = m.add_node([10.0, 0.0, 0.0]).unwrap();
+        let c = m.add_node([20.0, 0.0, 0.0]).unwrap();
+        m.add_beam(a, b, mat, sec, None).unwrap();
+        m.add_beam(b, c, mat, sec, None).unwrap();
+        m.fix(a, "all").unwrap();
+        let anchor = m.add_node([10.0, 3.0, 0.5]).unwrap();
+        m.add_rigid(b, anchor).unwrap();
+        let top = m.add_node([0.0, 3.0, 12.0]).unwrap();
+        m.fix(top, "all").unwrap();
+        m.add_stay(
+            top,
+            anchor,
+            StaySpec {
+                e: 1.95e11,
+                area: 0.002,
+                rho: 7850.0,
+                tension: 4e5,
+                segments: 3,
+                slack: false,
+            },
+        )
+        .unwrap();
+        let g = m.add_node([20.0, -2.0, 0.0]).unwrap();
+        m.add_rigid(c, g).unwrap();
+        let ground = m.add_node([20.0, -2.0, -1.0]).unwrap();
+        m.fix(ground, "all").unwrap();
+        m.add_spring(g, ground, [1e6, 2e6, 3e6], [0.0; 3]).unwrap();
+        m
+    }
+
+    /// Requirement: the assembled tangent (rigid-link slaves eliminated) is the derivative
+    /// of the assembled residual: symmetric parts agree with central differences to 1e-6.
+    #[test]
+    fn assembled_tangent_matches_central_differences() {
+        let m = model();
+        let asm = Assembler::new(&m).unwrap();
+        let n = asm.neq();
+        let mut st = State::undeformed(&m);
+        // A deformed trial state.
+        let dx: Vec<f64> = (0..n).map(|i| 0.01 * ((i as f64 * 1.7).sin())).collect();
+        asm.update(&mut st, &dx);
+        let mut fnode = vec![[0.0; 6]; m.nodes.len()];
+        let mut values = vec![0.0; asm.nnz()];
+        asm.resisting(&m, &st, &mut fnode, Some(&mut values));
+        let mut k = vec![vec![0.0; n]; n];
+        for c in 0..n {
+            for p in asm.col_ptr[c]..asm.col_ptr[c + 1] {
+                let r = asm.row_idx[p];
+                k[r][c] = values[p];
+                k[c][r] = values[p];
+            }
+        }
+        let force = |s: &State| {
+            let mut f = vec![[0.0; 6]; m.nodes.len()];
+            asm.resisting(&m, s, &mut f, None);
+            let mut out = vec![0.0; n];
+            asm.gather(s, &mut f, &mut out);
+            out
+        };
+        let h = 1e-6;
+        let mut kn = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            e[j] = h;
+            let mut sp = st.clone();
+            asm.update(&mut sp, &e);
+            e[j] = -h;
+            let mut sm = st.clone();
+            asm.update(&mut sm, &e);
+            let (fp, fm) = (force(&sp), force(&sm));
+            for i in 0..n {
+                kn[i][j] = (fp[i] - fm[i]) / (2.0 * h);
+            }
+        }
+        let scale = k.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+        for i in 0..n {
+            for j in 0..n {
+                let sym = 0.5 * (kn[i][j] + kn[j][i]);
+                assert!(
+                    (sym - k[i][j]).abs() <= 1e-6 * scale,
+                    "K[{i}][{j}] = {} but differences give {sym} (eq {:?}, {:?})",
+                    k[i][j],
+                    asm.dofs.describe(i),
+                    asm.dofs.describe(j)
+                );
+            }
+        }
+    }
 }

@@ -102,14 +102,20 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
             solver.asm.gather(&state, &mut fnode, &mut b);
             solver.solve_with_tangent(&mut b);
             for (row, &node) in opts.nodes.iter().enumerate() {
-                j[(row, col)] = match solver.asm.dofs.nodes[node] {
-                    super::dofs::NodeDofs::Own(eq) if eq[2] != super::dofs::NONE => b[eq[2]],
-                    _ => 0.0,
-                };
+                j[(row, col)] = solver.asm.node_component(&state, &b, node, 2);
             }
         }
-        let rhs = DVector::from_iterator(n, uz.iter().map(|x| -x));
-        let dp = j.lu().solve(&rhs).ok_or_else(|| {
+        // Damped (Levenberg–Marquardt) Newton step: (JᵀJ + μ·diag(JᵀJ)) ΔP = −Jᵀ·uz. Stays
+        // near a stiff support compete for the same load, so J is ill-conditioned along
+        // their differences; the damping keeps those differences near their current values
+        // while the well-determined directions level the anchors.
+        let rhs = -(j.transpose() * DVector::from_iterator(n, uz.iter().copied()));
+        let mut jtj = j.transpose() * &j;
+        let dmax = jtj.diagonal().max();
+        for k in 0..n {
+            jtj[(k, k)] += 1e-4 * jtj[(k, k)].max(1e-12 * dmax);
+        }
+        let dp = jtj.lu().solve(&rhs).ok_or_else(|| {
             Error::input(
                 "shape: the anchor displacements do not respond independently to the stay tensions (check that each node is the deck anchor of its cable)",
             )

@@ -8,6 +8,12 @@
 //! * `max |Δu| ≤ tol_disp · L_ref` and `max |Δθ| ≤ tol_disp` (rotations in rad; `L_ref` is
 //!   the size of the model's bounding box).
 //!
+//! Starting from the undeformed state, the stays' initial forces P0 are ramped with the
+//! load (λ·P0), so that prestress and self-weight grow together along the equilibrium path;
+//! applying full prestress against a fraction of the weight would lift the deck and push
+//! stays into compression. From a deformed state (a second analysis) the cable forces are
+//! already in place and only the load is stepped.
+//!
 //! An increment that does not converge (iteration limit, growing or non-finite residual) is
 //! reverted to the last committed state and halved, up to `max_cuts` times. Converged
 //! increments are committed (the cables' updated-Lagrangian reference moves forward).
@@ -275,12 +281,19 @@ impl<'m> StaticSolver<'m> {
             return Err(Error::input("statics: 'steps' must be at least 1"));
         }
         let mut report = StaticsReport::default();
+        let ramp = self.is_undeformed(state);
+        if ramp {
+            self.scale_prestress(state, -1.0);
+        }
         let mut committed = state.clone();
         let mut lambda = 0.0;
         let mut dl = 1.0 / opts.steps as f64;
         let mut cuts_here = 0;
         while lambda < 1.0 - 1e-12 {
             let target = (lambda + dl).min(1.0);
+            if ramp {
+                self.scale_prestress(state, target - lambda);
+            }
             match self.newton(state, target, opts, &mut report) {
                 Ok(()) => {
                     commit_cables(self.model, state);
@@ -309,6 +322,27 @@ impl<'m> StaticSolver<'m> {
             }
         }
         Ok(report)
+    }
+
+    /// Is `state` the undeformed state with every cable at its initial force?
+    fn is_undeformed(&self, state: &State) -> bool {
+        state.u.iter().all(|u| *u == [0.0; 3])
+            && self.model.elements.iter().enumerate().all(|(id, e)| match e {
+                ElementDef::Cable { stay, .. } => {
+                    let c = &state.cable[id];
+                    c.elongation == 0.0 && c.force == self.model.stays[*stay].tension
+                }
+                _ => true,
+            })
+    }
+
+    /// Add `dl·P0` to every cable segment's committed force (the prestress ramp).
+    fn scale_prestress(&self, state: &mut State, dl: f64) {
+        for (id, e) in self.model.elements.iter().enumerate() {
+            if let ElementDef::Cable { stay, .. } = e {
+                state.cable[id].force += dl * self.model.stays[*stay].tension;
+            }
+        }
     }
 
     /// Reactions (node space) at `state` under the full load: `f_int − F` at every node;

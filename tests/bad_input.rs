@@ -1,0 +1,93 @@
+//! Requirement: bad input gives a clear error naming the offending thing, located at its
+//! script position (`FILE:LINE:COL: message`); messages are asserted exactly.
+
+use stayrail::script::run::run_source;
+use stayrail::script::ScriptEnv;
+
+fn error_of(src: &str) -> String {
+    let out = std::env::temp_dir().join(format!("stayrail-bad-{}", std::process::id()));
+    run_source("bad.rhai", src, ScriptEnv::new(out, None))
+        .expect_err("the script should fail")
+        .message
+}
+
+const PRELUDE: &str = "let m = model();
+let steel = material(#{ e: 2.0e11, rho: 7850 });
+let s = section(#{ a: 0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });
+let a = m.node(0, 0, 0);
+let b = m.node(5, 0, 0);
+";
+
+#[test]
+fn unknown_node_id() {
+    let e = error_of(&format!("{PRELUDE}m.beam(a, 7, steel, s);"));
+    assert_eq!(
+        e,
+        "bad.rhai:6:3: beam: unknown node id 7 (the model has 2 nodes: 0..1)"
+    );
+}
+
+#[test]
+fn zero_length_element() {
+    let e = error_of(&format!(
+        "{PRELUDE}let c = m.node(0, 0, 0);\nm.beam(a, c, steel, s);"
+    ));
+    assert_eq!(
+        e,
+        "bad.rhai:7:3: beam: nodes 0 and 2 are at the same position (zero length)"
+    );
+}
+
+#[test]
+fn negative_or_zero_area() {
+    let e = error_of("let s = section(#{ a: -0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });");
+    assert_eq!(e, "bad.rhai:1:9: section: 'a' must be > 0, got -0.01");
+    let e = error_of(&format!(
+        "{PRELUDE}m.cable(a, b, #{{ e: 1.95e11, area: 0, tension: 1e6 }});"
+    ));
+    assert_eq!(e, "bad.rhai:6:3: cable: 'area' must be > 0, got 0");
+}
+
+#[test]
+fn missing_required_key_lists_the_accepted_keys() {
+    let e = error_of(&format!(
+        "{PRELUDE}m.cable(a, b, #{{ e: 1.95e11, area: 0.01 }});"
+    ));
+    assert_eq!(
+        e,
+        "bad.rhai:6:3: cable: missing key 'tension'; accepted keys: e, area, tension, rho, segments, slack"
+    );
+}
+
+#[test]
+fn unknown_key_lists_the_accepted_keys() {
+    let e = error_of("let steel = material(#{ e: 2.0e11, density: 7850 });");
+    assert_eq!(
+        e,
+        "bad.rhai:1:13: material: unknown key 'density'; accepted keys: e, nu, rho"
+    );
+}
+
+#[test]
+fn unsupported_model_names_node_and_direction() {
+    // A beam with no support at all: a rigid-body motion is left free.
+    let e = error_of(&format!(
+        "{PRELUDE}m.beam(a, b, steel, s);\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics();"
+    ));
+    assert!(
+        e.starts_with("bad.rhai:8:12: singular system: node ")
+            && e.ends_with("(no stiffness holds it); fix it or connect it"),
+        "{e}"
+    );
+}
+
+#[test]
+fn node_attached_to_nothing_is_named() {
+    let e = error_of(&format!(
+        "{PRELUDE}m.fix(a, \"all\");\nm.beam(a, b, steel, s);\nlet lone = m.node(9, 9, 9);\nm.statics();"
+    ));
+    assert_eq!(
+        e,
+        "bad.rhai:9:3: singular system: node 2 is free in direction ux (no stiffness holds it); fix it or connect it"
+    );
+}
