@@ -24,42 +24,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Rhai keywords and built-in statements offered by Tab completion.
+#[rustfmt::skip]
 const KEYWORDS: &[&str] = &[
-    "let",
-    "const",
-    "fn",
-    "private",
-    "if",
-    "else",
-    "switch",
-    "while",
-    "loop",
-    "do",
-    "until",
-    "for",
-    "in",
-    "break",
-    "continue",
-    "return",
-    "throw",
-    "try",
-    "catch",
-    "import",
-    "export",
-    "as",
-    "true",
-    "false",
-    "this",
-    "global",
-    "Fn",
-    "call",
-    "curry",
-    "print",
-    "debug",
-    "type_of",
-    "is_def_var",
-    "is_def_fn",
-    "eval",
+    "let", "const", "fn", "private", "if", "else", "switch", "while", "loop", "do", "until",
+    "for", "in", "break", "continue", "return", "throw", "try", "catch", "import", "export",
+    "as", "true", "false", "this", "global", "Fn", "call", "curry", "print", "debug",
+    "type_of", "is_def_var", "is_def_fn", "eval",
 ];
 
 /// A REPL session: the engine, the scope kept across inputs and the functions defined so far.

@@ -208,15 +208,18 @@ fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 }
 
 /// Tick label: plain decimals for moderate magnitudes, scientific notation otherwise, with
-/// as many decimals as the tick spacing `step` needs.
+/// as many digits as ticks about `step` apart need to differ.
 fn tick_label(v: f64, step: f64) -> String {
     let mag = v.abs().max(step.abs());
     // A tick that should be zero may carry rounding noise (1e-17): print it as 0.
     if v.abs() <= 1e-9 * step.abs() {
         "0".into()
     } else if !(1e-3..1e5).contains(&mag) {
-        let s = format!("{v:.3e}");
-        // 5.000e6 -> 5e6, 2.500e-4 -> 2.5e-4
+        // Enough mantissa digits to tell ticks `step` apart (at least 3), then trailing
+        // zeros dropped: 5.000e6 -> 5e6, 2.500e-4 -> 2.5e-4.
+        let digits = (v.abs().log10().floor() - step.abs().log10().floor() + 1.0).clamp(3.0, 8.0);
+        let digits = digits as usize;
+        let s = format!("{v:.digits$e}");
         match s.split_once('e') {
             Some((m, e)) if m.contains('.') => {
                 format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
@@ -538,5 +541,9 @@ mod tests {
         assert_eq!(tick_label(120.0, 20.0), "120");
         assert_eq!(tick_label(5.0e6, 1.0e6), "5e6");
         assert_eq!(tick_label(2.5e-4, 1e-4), "2.5e-4");
+        assert_eq!(tick_label(-4.8e6, 2e5), "-4.8e6");
+        // A large offset with a fine spacing keeps the digits that differ.
+        assert_eq!(tick_label(123_456.5, 0.02), "1.234565e5");
+        assert_eq!(tick_label(123_456.6, 0.02), "1.234566e5");
     }
 }
