@@ -122,8 +122,15 @@ impl Session {
             }
             None => {
                 let (text, in_fn) = self.source_of(err, src, None);
-                let note = in_fn.map(|f| format!("in fn {f}, defined by an earlier input:"));
-                (text.map(str::to_string), note)
+                // Closures are script functions named `anon$<hash>`.
+                let note = in_fn.map(|f| {
+                    if f.starts_with("anon$") {
+                        "in a closure defined by an earlier input:".to_string()
+                    } else {
+                        format!("in fn {f}, defined by an earlier input:")
+                    }
+                });
+                (Some(text.to_string()), note)
             }
         };
         let mut out = format!("error: {msg}");
@@ -160,7 +167,7 @@ impl Session {
         err: &EvalAltResult,
         text: &'s str,
         in_fn: Option<&'s str>,
-    ) -> (Option<&'s str>, Option<&'s str>) {
+    ) -> (&'s str, Option<&'s str>) {
         match err {
             EvalAltResult::ErrorInFunctionCall(name, _, inner, _)
                 if !innermost(inner).0.is_none() =>
@@ -170,10 +177,11 @@ impl Session {
                         let in_fn = (def != text || in_fn.is_some()).then_some(name.as_str());
                         self.source_of(inner, def, in_fn)
                     }
-                    None => (None, None),
+                    // A native function (e.g. `map`) calling back into script code.
+                    None => self.source_of(inner, text, in_fn),
                 }
             }
-            _ => (Some(text), in_fn),
+            _ => (text, in_fn),
         }
     }
 
@@ -560,6 +568,16 @@ mod tests {
         assert_eq!(
             err(&mut s, "speed(\"fast\")"),
             "error: kmh: speed must be a number, got string\n  in fn speed, defined by an earlier input:\n 2 |   kmh(v)\n   |   ^"
+        );
+        // Through a native function calling back: a closure, here or defined earlier.
+        assert_eq!(
+            err(&mut s, "[1, \"a\"].map(|v| kmh(v))"),
+            "error: kmh: speed must be a number, got string\n 1 | [1, \"a\"].map(|v| kmh(v))\n   |                  ^"
+        );
+        exec(&mut s, "let to_ms = |v| kmh(v);");
+        assert_eq!(
+            err(&mut s, "[1, \"a\"].map(to_ms)"),
+            "error: kmh: speed must be a number, got string\n  in a closure defined by an earlier input:\n 1 | let to_ms = |v| kmh(v);\n   |                 ^"
         );
     }
 
