@@ -243,11 +243,17 @@ fn draw<DB: DrawingBackend>(
     // Text scales with the image so that small and large charts look alike.
     let u = f64::from(chart.height.min(chart.width)) / 800.0;
     let px = |p: f64| (p * u).round() as i32;
-    let mut cc = ChartBuilder::on(root)
-        .caption(
+    let mut builder = ChartBuilder::on(root);
+    if !chart.title.is_empty() {
+        // Without a title no space is reserved for one.
+        builder.caption(
             &chart.title,
-            ("sans-serif", px(34.0)).into_font().style(FontStyle::Bold),
-        )
+            // (plotters' `.style()` keeps the regular face; a (family, size, style) tuple
+            // loads the bold one.)
+            ("sans-serif", px(34.0), FontStyle::Bold),
+        );
+    }
+    let mut cc = builder
         .margin(px(24.0))
         .x_label_area_size(px(70.0))
         .y_label_area_size(px(120.0))
