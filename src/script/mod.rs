@@ -99,7 +99,12 @@ impl Api<'_> {
             example,
         } = doc
         {
-            reg = reg.with_comments([format!("/// {signature}\n/// {doc}")]);
+            // Rhai wants one string with every line led by `///`.
+            let comment: Vec<String> = std::iter::once(signature)
+                .chain(doc.lines())
+                .map(|l| format!("/// {l}"))
+                .collect();
+            reg = reg.with_comments([comment.join("\n")]);
             self.docs.push(FnDoc {
                 name,
                 signature,

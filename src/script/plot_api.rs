@@ -18,14 +18,14 @@ pub fn register(api: &mut Api) {
         "plot",
         doc(
             "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style }], width, height }) -> path",
-            "Draw a PNG chart into the output folder and return the path written. `file` (required) \
-             is relative to the output folder (--out, default out/). `series` (required) is an array \
-             of maps, each with `x` and `y` (arrays of numbers of equal length, integers or floats), \
-             an optional legend `name`, and `style`: \"line\" (default) or \"points\" (markers only, \
-             e.g. stay tension against cable number). `title`, `x_label`, `y_label` are optional text; \
-             `width` and `height` are pixels (default 1200 x 800). A legend is drawn when there is \
-             more than one series or a series has a name. The file is written whole (temporary file, \
-             then rename).",
+            "Draw a PNG chart into the output folder and return the path written.\n\
+             `file` (required) is relative to the output folder (--out, default out/).\n\
+             `series` (required) is an array of maps, each with `x` and `y` (arrays of numbers\n\
+             of equal length, integers or floats), an optional legend `name`, and `style`:\n\
+             \"line\" (default) or \"points\" (markers only, e.g. stay tension per cable).\n\
+             `title`, `x_label`, `y_label` are optional text; `width` and `height` are pixels\n\
+             (default 1200 x 800). A legend is drawn when there is more than one series or a\n\
+             series has a name. The file is written whole (temporary file, then rename).",
             r#"let x = [];
 let y = [];
 for i in 0..=20 { let s = i * 10.0; x.push(s); y.push(-0.002 * s * (200.0 - s) / 100.0); }
