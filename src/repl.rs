@@ -445,7 +445,8 @@ pub fn run() -> ExitCode {
     let mut history_warned = false;
     if interactive {
         println!(
-            "stayrail {} - help() lists the functions, help(\"name\") shows one; Ctrl-D quits",
+            "stayrail {} - files go to out/; help() lists the functions, help(\"name\") shows \
+             one; Ctrl-C stops a running input; Ctrl-D quits",
             env!("CARGO_PKG_VERSION")
         );
     }
