@@ -3,9 +3,9 @@
 //!
 //! The parts that decide something are plain functions and a [`Session`] type, tested
 //! without a terminal: [`is_incomplete`] (does the input need more lines?), [`complete_word`]
-//! (Tab candidates) and [`Session::eval`] / [`Session::describe`] (evaluate with a kept
-//! scope; format an error with the source line and a caret). [`run`] wires them to the
-//! terminal.
+//! (Tab candidates) and [`Session::eval`] / [`Session::describe`] / [`Session::show`]
+//! (evaluate with a kept scope; format an error with the source line and a caret; format a
+//! value). [`run`] wires them to the terminal.
 
 use crate::interrupt;
 use crate::script::run::{innermost, module_file, module_of};
@@ -185,6 +185,21 @@ impl Session {
         }
     }
 
+    /// The text printed for a value: nothing for `()`, otherwise what `print` would show
+    /// (the registered `to_string`, so that handles read as their types define; strings as
+    /// they are, so that `help()` reads well).
+    pub fn show(&self, v: &Dynamic) -> Option<String> {
+        if v.is_unit() {
+            return None;
+        }
+        let mut scope = Scope::new();
+        scope.push("value", v.clone());
+        let text = self
+            .engine
+            .eval_expression_with_scope::<String>(&mut scope, "to_string(value)");
+        Some(text.unwrap_or_else(|_| v.to_string()))
+    }
+
     /// Tab-completion names: registered functions, Rhai keywords, script functions defined
     /// so far and the variables in scope; sorted, without duplicates.
     pub fn names(&self) -> Vec<String> {
@@ -345,18 +360,6 @@ pub fn complete_word(names: &[String], line: &str, pos: usize) -> (usize, Vec<St
     (start, hits)
 }
 
-/// The text printed for a value: nothing for `()`, strings as they are (so that `help()`
-/// reads well), anything else as Rhai displays it.
-pub fn show(v: &Dynamic) -> Option<String> {
-    if v.is_unit() {
-        None
-    } else if let Ok(s) = v.clone().into_string() {
-        Some(s)
-    } else {
-        Some(v.to_string())
-    }
-}
-
 /// The rustyline helper: completion from the session's names, multi-line validation.
 struct Helper {
     names: Vec<String>,
@@ -477,7 +480,7 @@ pub fn run() -> ExitCode {
         interrupt::clear();
         match session.eval(&src) {
             Ok(v) => {
-                if let Some(s) = show(&v) {
+                if let Some(s) = session.show(&v) {
                     println!("{s}");
                 }
             }
@@ -670,9 +673,16 @@ mod tests {
     }
 
     #[test]
-    fn values_are_shown_plainly() {
-        assert_eq!(show(&Dynamic::UNIT), None);
-        assert_eq!(show(&Dynamic::from("a\nb")), Some("a\nb".into()));
-        assert_eq!(show(&Dynamic::from_int(3)), Some("3".into()));
+    fn values_are_shown_as_print_shows_them() {
+        let mut s = session();
+        let show = |s: &mut Session, src: &str| {
+            let v = ok(s, src);
+            s.show(&v)
+        };
+        assert_eq!(show(&mut s, "let a = 1;"), None);
+        assert_eq!(show(&mut s, "\"a\\nb\""), Some("a\nb".into()));
+        assert_eq!(show(&mut s, "3"), Some("3".into()));
+        assert_eq!(show(&mut s, "kmh(36)"), Some("10.0".into()));
+        assert_eq!(show(&mut s, "[1, \"x\"]"), Some("[1, \"x\"]".into()));
     }
 }
