@@ -3,9 +3,9 @@
 //!
 //! The parts that decide something are plain functions and a [`Session`] type, tested
 //! without a terminal: [`is_incomplete`] (does the input need more lines?), [`complete_word`]
-//! (Tab candidates) and [`Session::eval`] / [`Session::describe`] (evaluate with a kept
-//! scope; format an error with the source line and a caret). [`run`] wires them to the
-//! terminal.
+//! (Tab candidates) and [`Session::eval`] / [`Session::describe`] / [`Session::show`]
+//! (evaluate with a kept scope; format an error with the source line and a caret; format a
+//! value). [`run`] wires them to the terminal.
 
 use crate::interrupt;
 use crate::script::run::{innermost, module_file, module_of};
@@ -24,42 +24,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Rhai keywords and built-in statements offered by Tab completion.
+#[rustfmt::skip]
 const KEYWORDS: &[&str] = &[
-    "let",
-    "const",
-    "fn",
-    "private",
-    "if",
-    "else",
-    "switch",
-    "while",
-    "loop",
-    "do",
-    "until",
-    "for",
-    "in",
-    "break",
-    "continue",
-    "return",
-    "throw",
-    "try",
-    "catch",
-    "import",
-    "export",
-    "as",
-    "true",
-    "false",
-    "this",
-    "global",
-    "Fn",
-    "call",
-    "curry",
-    "print",
-    "debug",
-    "type_of",
-    "is_def_var",
-    "is_def_fn",
-    "eval",
+    "let", "const", "fn", "private", "if", "else", "switch", "while", "loop", "do", "until",
+    "for", "in", "break", "continue", "return", "throw", "try", "catch", "import", "export",
+    "as", "true", "false", "this", "global", "Fn", "call", "curry", "print", "debug",
+    "type_of", "is_def_var", "is_def_fn", "eval",
 ];
 
 /// A REPL session: the engine, the scope kept across inputs and the functions defined so far.
@@ -152,8 +122,15 @@ impl Session {
             }
             None => {
                 let (text, in_fn) = self.source_of(err, src, None);
-                let note = in_fn.map(|f| format!("in fn {f}, defined by an earlier input:"));
-                (text.map(str::to_string), note)
+                // Closures are script functions named `anon$<hash>`.
+                let note = in_fn.map(|f| {
+                    if f.starts_with("anon$") {
+                        "in a closure defined by an earlier input:".to_string()
+                    } else {
+                        format!("in fn {f}, defined by an earlier input:")
+                    }
+                });
+                (Some(text.to_string()), note)
             }
         };
         let mut out = format!("error: {msg}");
@@ -190,7 +167,7 @@ impl Session {
         err: &EvalAltResult,
         text: &'s str,
         in_fn: Option<&'s str>,
-    ) -> (Option<&'s str>, Option<&'s str>) {
+    ) -> (&'s str, Option<&'s str>) {
         match err {
             EvalAltResult::ErrorInFunctionCall(name, _, inner, _)
                 if !innermost(inner).0.is_none() =>
@@ -200,11 +177,27 @@ impl Session {
                         let in_fn = (def != text || in_fn.is_some()).then_some(name.as_str());
                         self.source_of(inner, def, in_fn)
                     }
-                    None => (None, None),
+                    // A native function (e.g. `map`) calling back into script code.
+                    None => self.source_of(inner, text, in_fn),
                 }
             }
-            _ => (Some(text), in_fn),
+            _ => (text, in_fn),
         }
+    }
+
+    /// The text printed for a value: nothing for `()`, otherwise what `print` would show
+    /// (the registered `to_string`, so that handles read as their types define; strings as
+    /// they are, so that `help()` reads well).
+    pub fn show(&self, v: &Dynamic) -> Option<String> {
+        if v.is_unit() {
+            return None;
+        }
+        let mut scope = Scope::new();
+        scope.push("value", v.clone());
+        let text = self
+            .engine
+            .eval_expression_with_scope::<String>(&mut scope, "to_string(value)");
+        Some(text.unwrap_or_else(|_| v.to_string()))
     }
 
     /// Tab-completion names: registered functions, Rhai keywords, script functions defined
@@ -367,18 +360,6 @@ pub fn complete_word(names: &[String], line: &str, pos: usize) -> (usize, Vec<St
     (start, hits)
 }
 
-/// The text printed for a value: nothing for `()`, strings as they are (so that `help()`
-/// reads well), anything else as Rhai displays it.
-pub fn show(v: &Dynamic) -> Option<String> {
-    if v.is_unit() {
-        None
-    } else if let Ok(s) = v.clone().into_string() {
-        Some(s)
-    } else {
-        Some(v.to_string())
-    }
-}
-
 /// The rustyline helper: completion from the session's names, multi-line validation.
 struct Helper {
     names: Vec<String>,
@@ -467,7 +448,8 @@ pub fn run() -> ExitCode {
     let mut history_warned = false;
     if interactive {
         println!(
-            "stayrail {} - help() lists the functions, help(\"name\") shows one; Ctrl-D quits",
+            "stayrail {} - files go to out/; help() lists the functions, help(\"name\") shows \
+             one; Ctrl-C stops a running input; Ctrl-D quits",
             env!("CARGO_PKG_VERSION")
         );
     }
@@ -498,7 +480,7 @@ pub fn run() -> ExitCode {
         interrupt::clear();
         match session.eval(&src) {
             Ok(v) => {
-                if let Some(s) = show(&v) {
+                if let Some(s) = session.show(&v) {
                     println!("{s}");
                 }
             }
@@ -591,6 +573,16 @@ mod tests {
             err(&mut s, "speed(\"fast\")"),
             "error: kmh: speed must be a number, got string\n  in fn speed, defined by an earlier input:\n 2 |   kmh(v)\n   |   ^"
         );
+        // Through a native function calling back: a closure, here or defined earlier.
+        assert_eq!(
+            err(&mut s, "[1, \"a\"].map(|v| kmh(v))"),
+            "error: kmh: speed must be a number, got string\n 1 | [1, \"a\"].map(|v| kmh(v))\n   |                  ^"
+        );
+        exec(&mut s, "let to_ms = |v| kmh(v);");
+        assert_eq!(
+            err(&mut s, "[1, \"a\"].map(to_ms)"),
+            "error: kmh: speed must be a number, got string\n  in a closure defined by an earlier input:\n 1 | let to_ms = |v| kmh(v);\n   |                 ^"
+        );
     }
 
     #[test]
@@ -681,9 +673,16 @@ mod tests {
     }
 
     #[test]
-    fn values_are_shown_plainly() {
-        assert_eq!(show(&Dynamic::UNIT), None);
-        assert_eq!(show(&Dynamic::from("a\nb")), Some("a\nb".into()));
-        assert_eq!(show(&Dynamic::from_int(3)), Some("3".into()));
+    fn values_are_shown_as_print_shows_them() {
+        let mut s = session();
+        let show = |s: &mut Session, src: &str| {
+            let v = ok(s, src);
+            s.show(&v)
+        };
+        assert_eq!(show(&mut s, "let a = 1;"), None);
+        assert_eq!(show(&mut s, "\"a\\nb\""), Some("a\nb".into()));
+        assert_eq!(show(&mut s, "3"), Some("3".into()));
+        assert_eq!(show(&mut s, "kmh(36)"), Some("10.0".into()));
+        assert_eq!(show(&mut s, "[1, \"x\"]"), Some("[1, \"x\"]".into()));
     }
 }

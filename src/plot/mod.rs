@@ -208,15 +208,18 @@ fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 }
 
 /// Tick label: plain decimals for moderate magnitudes, scientific notation otherwise, with
-/// as many decimals as the tick spacing `step` needs.
+/// as many digits as ticks about `step` apart need to differ.
 fn tick_label(v: f64, step: f64) -> String {
     let mag = v.abs().max(step.abs());
     // A tick that should be zero may carry rounding noise (1e-17): print it as 0.
     if v.abs() <= 1e-9 * step.abs() {
         "0".into()
     } else if !(1e-3..1e5).contains(&mag) {
-        let s = format!("{v:.3e}");
-        // 5.000e6 -> 5e6, 2.500e-4 -> 2.5e-4
+        // Enough mantissa digits to tell ticks `step` apart (at least 3), then trailing
+        // zeros dropped: 5.000e6 -> 5e6, 2.500e-4 -> 2.5e-4.
+        let digits = (v.abs().log10().floor() - step.abs().log10().floor() + 1.0).clamp(3.0, 8.0);
+        let digits = digits as usize;
+        let s = format!("{v:.digits$e}");
         match s.split_once('e') {
             Some((m, e)) if m.contains('.') => {
                 format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
@@ -240,11 +243,17 @@ fn draw<DB: DrawingBackend>(
     // Text scales with the image so that small and large charts look alike.
     let u = f64::from(chart.height.min(chart.width)) / 800.0;
     let px = |p: f64| (p * u).round() as i32;
-    let mut cc = ChartBuilder::on(root)
-        .caption(
+    let mut builder = ChartBuilder::on(root);
+    if !chart.title.is_empty() {
+        // Without a title no space is reserved for one.
+        builder.caption(
             &chart.title,
-            ("sans-serif", px(34.0)).into_font().style(FontStyle::Bold),
-        )
+            // (plotters' `.style()` keeps the regular face; a (family, size, style) tuple
+            // loads the bold one.)
+            ("sans-serif", px(34.0), FontStyle::Bold),
+        );
+    }
+    let mut cc = builder
         .margin(px(24.0))
         .x_label_area_size(px(70.0))
         .y_label_area_size(px(120.0))
@@ -538,5 +547,9 @@ mod tests {
         assert_eq!(tick_label(120.0, 20.0), "120");
         assert_eq!(tick_label(5.0e6, 1.0e6), "5e6");
         assert_eq!(tick_label(2.5e-4, 1e-4), "2.5e-4");
+        assert_eq!(tick_label(-4.8e6, 2e5), "-4.8e6");
+        // A large offset with a fine spacing keeps the digits that differ.
+        assert_eq!(tick_label(123_456.5, 0.02), "1.234565e5");
+        assert_eq!(tick_label(123_456.6, 0.02), "1.234566e5");
     }
 }
