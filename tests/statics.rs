@@ -33,7 +33,12 @@ fn elastica(alpha: f64) -> (f64, f64, f64) {
         let mut y = [0.0, k0, 0.0, 0.0];
         for _ in 0..n {
             let add = |a: [f64; 4], b: [f64; 4], c: f64| {
-                [a[0] + c * b[0], a[1] + c * b[1], a[2] + c * b[2], a[3] + c * b[3]]
+                [
+                    a[0] + c * b[0],
+                    a[1] + c * b[1],
+                    a[2] + c * b[2],
+                    a[3] + c * b[3],
+                ]
             };
             let k1 = f(y);
             let k2 = f(add(y, k1, h / 2.0));
@@ -109,7 +114,10 @@ fn mattiasson_elastica() {
         let (w, du) = (-u[2] / l, -u[0] / l);
         let (ew, eu) = ((w - w_ref).abs() / w_ref, (du - u_ref).abs() / u_ref);
         println!("α = {alpha}: w/L {w:.5} (ref {w_ref:.5}), u/L {du:.5} (ref {u_ref:.5})");
-        assert!(ew < 0.005 && eu < 0.005, "α = {alpha}: errors {ew:.2e}, {eu:.2e}");
+        assert!(
+            ew < 0.005 && eu < 0.005,
+            "α = {alpha}: errors {ew:.2e}, {eu:.2e}"
+        );
     }
 }
 
@@ -134,9 +142,11 @@ fn euler_buckling_amplification() {
         for k in 0..n {
             m.add_beam(nodes[k], nodes[k + 1], mat, sec, None).unwrap();
         }
-        m.add_load(nodes[n], [-frac * pcr, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+        m.add_load(nodes[n], [-frac * pcr, 0.0, 0.0, 0.0, 0.0, 0.0])
+            .unwrap();
         // A lateral perturbation load at midspan.
-        m.add_load(nodes[n / 2], [0.0, 0.0, -1e-3, 0.0, 0.0, 0.0]).unwrap();
+        m.add_load(nodes[n / 2], [0.0, 0.0, -1e-3, 0.0, 0.0, 0.0])
+            .unwrap();
         -solve(&m, 5).u[nodes[n / 2]][2]
     };
     let w0 = run(0.0);
@@ -160,7 +170,8 @@ fn elastic_catenary_mid(l: f64, h: f64, lu: f64, w: f64, ea: f64, h_guess: f64) 
     let pos = |hh: f64, v: f64, s: f64| -> (f64, f64) {
         let x = hh * s / ea + hh / w * ((v / hh).asinh() - ((v - w * s) / hh).asinh());
         let z = -(w * s / ea) * (v / w - s / 2.0)
-            - hh / w * ((1.0 + (v / hh).powi(2)).sqrt() - (1.0 + ((v - w * s) / hh).powi(2)).sqrt());
+            - hh / w
+                * ((1.0 + (v / hh).powi(2)).sqrt() - (1.0 + ((v - w * s) / hh).powi(2)).sqrt());
         (x, z)
     };
     // Newton on (H, V) for the end conditions x(L) = l, z(L) = h.
@@ -184,7 +195,10 @@ fn elastic_catenary_mid(l: f64, h: f64, lu: f64, w: f64, ea: f64, h_guess: f64) 
         v -= t * sv;
     }
     let (x, z) = pos(hh, v, lu);
-    assert!((x - l).abs() + (z - h).abs() < 1e-9 * l, "catenary reference did not converge");
+    assert!(
+        (x - l).abs() + (z - h).abs() < 1e-9 * l,
+        "catenary reference did not converge"
+    );
     pos(hh, v, lu / 2.0)
 }
 
@@ -269,14 +283,17 @@ fn oecs_stiffness_is_ernst() {
     // Axial stiffness along the chord: k = E_eq·A/L; its x component at node b is k·cos².
     let k_axial = e_eq * area / chord;
     let cos = lh / chord;
-    let mut solver = StaticSolver::new(&m).unwrap();
+    let solver = StaticSolver::new(&m).unwrap();
     let mut fnode = vec![[0.0; 6]; m.nodes.len()];
     let mut values = vec![0.0; solver.asm.nnz()];
     solver.asm.resisting(&m, &st, &mut fnode, Some(&mut values));
     // Only node b's ux is free: the 1×1 tangent is k_axial cos² + (T/L) sin².
     let k = values[solver.asm.diag_slot(0)];
     let expect = k_axial * cos * cos + t / chord * (1.0 - cos * cos);
-    println!("OECS: E_eq/E = {:.5}, k = {k:.6e} (ref {expect:.6e})", e_eq / e);
+    println!(
+        "OECS: E_eq/E = {:.5}, k = {k:.6e} (ref {expect:.6e})",
+        e_eq / e
+    );
     assert!((k - expect).abs() < 1e-9 * expect);
     assert!(e_eq / e < 0.99, "the test stay should sag noticeably");
 }
@@ -328,7 +345,10 @@ fn zero_displacement_method_levels_the_anchors() {
         })
         .unwrap();
     let xs = [0.0, 20.0, 40.0, 60.0, 80.0];
-    let d: Vec<usize> = xs.iter().map(|&x| m.add_node([x, 0.0, 0.0]).unwrap()).collect();
+    let d: Vec<usize> = xs
+        .iter()
+        .map(|&x| m.add_node([x, 0.0, 0.0]).unwrap())
+        .collect();
     for k in 0..4 {
         m.add_beam(d[k], d[k + 1], deck, sec, None).unwrap();
     }
@@ -358,8 +378,14 @@ fn zero_displacement_method_levels_the_anchors() {
         },
     };
     let (rep, st) = find_shape(&mut m, &opts).unwrap();
-    println!("shape: {} iterations, max |uz| {:.2e} m, P0 {:?}", rep.iterations, rep.max_disp, rep.tensions);
+    println!(
+        "shape: {} iterations, max |uz| {:.2e} m, P0 {:?}",
+        rep.iterations, rep.max_disp, rep.tensions
+    );
     assert!(rep.max_disp <= 1e-5);
     assert!(st.u[d[1]][2].abs() <= 1e-5 && st.u[d[3]][2].abs() <= 1e-5);
-    assert!(rep.iterations <= 6, "Newton on the tensions should converge fast");
+    assert!(
+        rep.iterations <= 6,
+        "Newton on the tensions should converge fast"
+    );
 }

@@ -174,12 +174,13 @@ pub fn register(api: &mut Api) {
             s.model.stays.len()
         )
     });
-    api.engine.register_fn("to_string", |r: &mut StaticsResult| {
-        format!(
-            "Statics({} steps, {} iterations, {} factorizations, {} cuts)",
-            r.report.steps, r.report.iterations, r.report.factorizations, r.report.cuts
-        )
-    });
+    api.engine
+        .register_fn("to_string", |r: &mut StaticsResult| {
+            format!(
+                "Statics({} steps, {} iterations, {} factorizations, {} cuts)",
+                r.report.steps, r.report.iterations, r.report.factorizations, r.report.cuts
+            )
+        });
 
     api.reg(
         "model",
@@ -263,7 +264,9 @@ pub fn register(api: &mut Api) {
         let up = match &opts {
             Some(map) => {
                 let o = Opts::new(map, "beam", &["up"])?;
-                o.get("up").map(|v| vec_n::<3>(v, "beam: 'up'")).transpose()?
+                o.get("up")
+                    .map(|v| vec_n::<3>(v, "beam: 'up'"))
+                    .transpose()?
             }
             None => None,
         };
@@ -446,11 +449,13 @@ pub fn register(api: &mut Api) {
         let opts = statics_options(&o).rhai()?;
         run_statics(m, &opts).rhai()
     });
-    api.reg("statics", Doc::Overload)
-        .register_into_engine(api.engine, |m: &mut ModelRef| -> Rr<StaticsResult> {
+    api.reg("statics", Doc::Overload).register_into_engine(
+        api.engine,
+        |m: &mut ModelRef| -> Rr<StaticsResult> {
             let opts = statics_options(&Map::new()).rhai()?;
             run_statics(m, &opts).rhai()
-        });
+        },
+    );
 
     api.reg(
         "disp",
@@ -470,14 +475,16 @@ pub fn register(api: &mut Api) {
         }
         Ok(disp_of(&r.state, id))
     });
-    api.reg("disp", Doc::Overload)
-        .register_into_engine(api.engine, |m: &mut ModelRef, n: Dynamic| -> Rr<Array> {
+    api.reg("disp", Doc::Overload).register_into_engine(
+        api.engine,
+        |m: &mut ModelRef, n: Dynamic| -> Rr<Array> {
             let mut s = m.write();
             let id = node_of(&s.model, "disp", &n).rhai()?;
             let Session { model, state } = &mut *s;
             state.extend_to(model);
             Ok(disp_of(state, id))
-        });
+        },
+    );
 
     api.reg(
         "reaction",

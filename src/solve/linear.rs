@@ -44,7 +44,8 @@ pub struct Factor {
 impl Factor {
     /// Analyse the upper-triangular CSC pattern (`col_ptr`, `row_idx`) once.
     pub fn new(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Self {
-        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr.to_vec(), None, row_idx.to_vec());
+        let pattern =
+            SymbolicSparseColMat::new_checked(n, n, col_ptr.to_vec(), None, row_idx.to_vec());
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()
@@ -153,8 +154,8 @@ impl Factor {
             }
             SymbolicCholeskyRaw::Simplicial(s) => {
                 let cp = s.col_ptr();
-                for j in 0..self.n {
-                    f(j, self.l_values[cp[j]]);
+                for (j, &p) in cp.iter().take(self.n).enumerate() {
+                    f(j, self.l_values[p]);
                 }
             }
         }
@@ -209,7 +210,9 @@ mod tests {
         let (_, _, vshift) = tridiag(n, 1.05);
         f.factorize(&vshift).unwrap();
         let expect = (1..=n)
-            .filter(|&k| 1.05 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < 0.0)
+            .filter(|&k| {
+                1.05 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < 0.0
+            })
             .count();
         assert!(expect > 5);
         assert_eq!(f.negative_pivots, expect);

@@ -133,7 +133,11 @@ pub fn model_size(model: &Model) -> f64 {
 /// one-element stay, re-evaluate Ernst's modulus at the committed tension).
 pub fn commit_cables(model: &Model, state: &mut State) {
     for (id, e) in model.elements.iter().enumerate() {
-        if let ElementDef::Cable { nodes: [a, b], stay } = e {
+        if let ElementDef::Cable {
+            nodes: [a, b],
+            stay,
+        } = e
+        {
             let (d0, du) = state.chord(model, *a, *b);
             let (_, elongation) = cable::length_and_elongation(&d0, &du);
             let p = model.stays[*stay].props(model.length(e));
@@ -201,7 +205,8 @@ impl<'m> StaticSolver<'m> {
     /// Residual `λF − f_int` in equation space (into `self.r`); returns (‖r‖, scale).
     fn residual(&mut self, state: &State, lambda: f64, with_tangent: bool) -> (f64, f64) {
         let values = with_tangent.then_some(self.values.as_mut_slice());
-        self.asm.resisting(self.model, state, &mut self.fnode, values);
+        self.asm
+            .resisting(self.model, state, &mut self.fnode, values);
         let mut fe2 = 0.0;
         let mut fi2 = 0.0;
         for ((r, f), fe) in self.rnode.iter_mut().zip(&self.fnode).zip(&self.fext) {
@@ -327,13 +332,18 @@ impl<'m> StaticSolver<'m> {
     /// Is `state` the undeformed state with every cable at its initial force?
     fn is_undeformed(&self, state: &State) -> bool {
         state.u.iter().all(|u| *u == [0.0; 3])
-            && self.model.elements.iter().enumerate().all(|(id, e)| match e {
-                ElementDef::Cable { stay, .. } => {
-                    let c = &state.cable[id];
-                    c.elongation == 0.0 && c.force == self.model.stays[*stay].tension
-                }
-                _ => true,
-            })
+            && self
+                .model
+                .elements
+                .iter()
+                .enumerate()
+                .all(|(id, e)| match e {
+                    ElementDef::Cable { stay, .. } => {
+                        let c = &state.cable[id];
+                        c.elongation == 0.0 && c.force == self.model.stays[*stay].tension
+                    }
+                    _ => true,
+                })
     }
 
     /// Add `dl·P0` to every cable segment's committed force (the prestress ramp).
@@ -357,10 +367,10 @@ impl<'m> StaticSolver<'m> {
         // Loads and forces at rigid-link slaves act on their masters.
         self.asm.gather(state, &mut self.rnode, &mut self.r);
         let mut out = vec![[0.0; 6]; self.rnode.len()];
-        for (n, o) in out.iter_mut().enumerate() {
+        for ((o, r), fixed) in out.iter_mut().zip(&self.rnode).zip(&self.model.fixed) {
             for d in 0..6 {
-                if self.model.fixed[n][d] {
-                    o[d] = self.rnode[n][d];
+                if fixed[d] {
+                    o[d] = r[d];
                 }
             }
         }

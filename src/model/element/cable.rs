@@ -62,7 +62,12 @@ pub fn basic_force(p: &CableProps, c: &CableCommit, e: f64) -> f64 {
 
 /// Resisting force (node 1 then node 2, global) for chord `d0` as built and end
 /// displacement difference `du`, and the force P.
-pub fn resisting_force(p: &CableProps, c: &CableCommit, d0: &V3<f64>, du: &V3<f64>) -> ([f64; 6], f64) {
+pub fn resisting_force(
+    p: &CableProps,
+    c: &CableCommit,
+    d0: &V3<f64>,
+    du: &V3<f64>,
+) -> ([f64; 6], f64) {
     let (l, e) = length_and_elongation(d0, du);
     let n = scale(1.0 / l, &add(d0, du));
     let force = basic_force(p, c, e);
