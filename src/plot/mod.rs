@@ -19,6 +19,9 @@ pub enum Style {
     Line,
     /// A marker at each point, unconnected (e.g. stay tension against cable index).
     Points,
+    /// Disconnected line segments, the points taken in pairs (0–1, 2–3, …): the members of
+    /// a structure drawn in one colour.
+    Segments,
 }
 
 /// One named series of a chart.
@@ -71,6 +74,8 @@ pub struct Chart {
     pub width: u32,
     /// Image height in pixels.
     pub height: u32,
+    /// Same scale on both axes (drawings of a structure); charts leave it off.
+    pub equal_aspect: bool,
 }
 
 impl Default for Chart {
@@ -82,6 +87,7 @@ impl Default for Chart {
             series: Vec::new(),
             width: DEFAULT_SIZE.0,
             height: DEFAULT_SIZE.1,
+            equal_aspect: false,
         }
     }
 }
@@ -125,8 +131,11 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
     let fail = |msg: String| Error::input(format!("plot {file}: {msg}"));
     check(chart).map_err(fail)?;
     ensure_font()?;
-    let xr = padded_range(chart.series.iter().flat_map(|s| s.x.iter().copied()));
-    let yr = padded_range(chart.series.iter().flat_map(|s| s.y.iter().copied()));
+    let mut xr = padded_range(chart.series.iter().flat_map(|s| s.x.iter().copied()));
+    let mut yr = padded_range(chart.series.iter().flat_map(|s| s.y.iter().copied()));
+    if chart.equal_aspect {
+        equalise(&mut xr, &mut yr, chart);
+    }
     for (axis, r) in [("x", &xr), ("y", &yr)] {
         if !(r.end - r.start).is_finite() {
             return Err(fail(format!(
@@ -143,6 +152,25 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
             .map_err(|e| fail(format!("drawing failed: {e}")))?;
     }
     output::write_atomic(path, &encode_png(&rgb, w, h).map_err(fail)?)
+}
+
+/// Widen the narrower range so that one unit spans as many pixels on both axes (the plot
+/// area is the image less the margins and label areas `draw` reserves).
+fn equalise(xr: &mut std::ops::Range<f64>, yr: &mut std::ops::Range<f64>, chart: &Chart) {
+    let u = f64::from(chart.height.min(chart.width)) / 800.0;
+    let title = if chart.title.is_empty() { 0.0 } else { 50.0 };
+    let w = f64::from(chart.width) - u * (48.0 + 120.0);
+    let h = f64::from(chart.height) - u * (48.0 + 70.0 + title);
+    let (sx, sy) = ((xr.end - xr.start) / w, (yr.end - yr.start) / h);
+    let widen = |r: &mut std::ops::Range<f64>, len: f64| {
+        let c = 0.5 * (r.start + r.end);
+        *r = (c - 0.5 * len)..(c + 0.5 * len);
+    };
+    if sx > sy {
+        widen(yr, sx * h);
+    } else {
+        widen(xr, sy * w);
+    }
 }
 
 /// Validate a chart before drawing; the message names the offending series.
@@ -170,6 +198,12 @@ fn check(chart: &Chart) -> std::result::Result<(), String> {
         }
         if s.x.is_empty() {
             return Err(format!("series '{name}' is empty"));
+        }
+        if s.style == Style::Segments && s.x.len() % 2 == 1 {
+            return Err(format!(
+                "series '{name}' draws segments from pairs of points but has {} points",
+                s.x.len()
+            ));
         }
         for (axis, v) in [("x", &s.x), ("y", &s.y)] {
             if let Some(k) = v.iter().position(|a| !a.is_finite()) {
@@ -283,11 +317,19 @@ fn draw<DB: DrawingBackend>(
             Style::Points => {
                 cc.draw_series(pts.map(|p| Circle::new(p, radius, colour.filled())))?
             }
+            Style::Segments => {
+                let p: Vec<(f64, f64)> = pts.collect();
+                let thin = (stroke / 2).max(1);
+                cc.draw_series(
+                    p.chunks(2)
+                        .map(|c| PathElement::new(c.to_vec(), colour.stroke_width(thin))),
+                )?
+            }
         };
         drawn
             .label(label(s, i))
             .legend(move |(x, y)| match s.style {
-                Style::Line => {
+                Style::Line | Style::Segments => {
                     PathElement::new(vec![(x, y), (x + px(28.0), y)], colour.stroke_width(stroke))
                         .into_dyn()
                 }
@@ -551,5 +593,55 @@ mod tests {
         // A large offset with a fine spacing keeps the digits that differ.
         assert_eq!(tick_label(123_456.5, 0.02), "1.234565e5");
         assert_eq!(tick_label(123_456.6, 0.02), "1.234566e5");
+    }
+
+    /// Requirement: segment series draw pairs of points (a structure), an odd count is an
+    /// error naming the series, and equal aspect keeps a square square.
+    #[test]
+    fn segments_and_equal_aspect() {
+        let dir = tmp_dir("segments");
+        let square = Series {
+            name: "frame".into(),
+            x: vec![0.0, 10.0, 10.0, 10.0, 10.0, 0.0, 0.0, 0.0],
+            y: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0],
+            style: Style::Segments,
+        };
+        let chart = Chart {
+            series: vec![square.clone()],
+            equal_aspect: true,
+            ..Chart::default()
+        };
+        let f = dir.join("frame.png");
+        line_chart(&f, &chart).unwrap();
+        let n = colours(&std::fs::read(&f).unwrap());
+        assert!(
+            n.get(&[PALETTE[0].0, PALETTE[0].1, PALETTE[0].2])
+                .copied()
+                .unwrap_or(0)
+                > 100
+        );
+        let (mut xr, mut yr) = (0.0..10.0, 0.0..1.0);
+        equalise(&mut xr, &mut yr, &chart);
+        let u = 1.0;
+        let w = 1200.0 - u * 168.0;
+        let h = 800.0 - u * 118.0;
+        assert!(((xr.end - xr.start) / w - (yr.end - yr.start) / h).abs() < 1e-12);
+        let odd = Chart {
+            series: vec![Series {
+                x: vec![0.0, 1.0, 2.0],
+                y: vec![0.0, 1.0, 2.0],
+                ..square
+            }],
+            ..Chart::default()
+        };
+        assert_eq!(
+            line_chart(&dir.join("odd.png"), &odd)
+                .unwrap_err()
+                .to_string(),
+            format!(
+                "plot {}: series 'frame' draws segments from pairs of points but has 3 points",
+                dir.join("odd.png").display()
+            )
+        );
     }
 }

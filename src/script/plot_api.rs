@@ -83,6 +83,7 @@ fn parse(m: &Map) -> Result<(String, Chart)> {
         series,
         width: px("width", DEFAULT_SIZE.0)?,
         height: px("height", DEFAULT_SIZE.1)?,
+        equal_aspect: false,
     };
     Ok((file, chart))
 }
