@@ -172,7 +172,9 @@ fn nonneg(ctx: &str, key: &str, x: f64) -> Result<f64> {
     if x >= 0.0 && x.is_finite() {
         Ok(x)
     } else {
-        Err(Error::input(format!("{ctx}: '{key}' must be >= 0, got {x}")))
+        Err(Error::input(format!(
+            "{ctx}: '{key}' must be >= 0, got {x}"
+        )))
     }
 }
 

@@ -71,28 +71,29 @@ impl Assembler {
         let dofs = DofMap::new(model)?;
         let mut eqs = Vec::new();
         let mut raw: Vec<(Vec<Local>, Vec<usize>, bool)> = Vec::new();
-        let node_local = |n: usize, nd: usize, out: &mut Vec<Local>, set: &mut Vec<usize>| -> bool {
-            match dofs.nodes[n] {
-                NodeDofs::Own(eq) => {
-                    for &q in eq.iter().take(nd) {
-                        if q != NONE {
-                            set.push(q);
+        let node_local =
+            |n: usize, nd: usize, out: &mut Vec<Local>, set: &mut Vec<usize>| -> bool {
+                match dofs.nodes[n] {
+                    NodeDofs::Own(eq) => {
+                        for &q in eq.iter().take(nd) {
+                            if q != NONE {
+                                set.push(q);
+                            }
+                            out.push(Local::Direct(q));
                         }
-                        out.push(Local::Direct(q));
+                        false
                     }
-                    false
+                    NodeDofs::Slave { master, .. } => {
+                        if let NodeDofs::Own(eq) = dofs.nodes[master] {
+                            set.extend(eq.iter().copied().filter(|&q| q != NONE));
+                        }
+                        for d in 0..nd {
+                            out.push(Local::Slave { node: n, d });
+                        }
+                        true
+                    }
                 }
-                NodeDofs::Slave { master, .. } => {
-                    if let NodeDofs::Own(eq) = dofs.nodes[master] {
-                        set.extend(eq.iter().copied().filter(|&q| q != NONE));
-                    }
-                    for d in 0..nd {
-                        out.push(Local::Slave { node: n, d });
-                    }
-                    true
-                }
-            }
-        };
+            };
         for e in &model.elements {
             let nd = if local_len(e) == 12 { 6 } else { 3 };
             let mut local = Vec::with_capacity(12);
@@ -239,24 +240,22 @@ impl Assembler {
 
     /// Add the `n×n` local matrix `k` of the element (or node) described by `map` into the
     /// upper-triangular `values`.
-    fn scatter(
-        &self,
-        map: &ElemMap,
-        state: &State,
-        k: &SMatrix<f64, 12, 12>,
-        values: &mut [f64],
-    ) {
+    fn scatter(&self, map: &ElemMap, state: &State, k: &SMatrix<f64, 12, 12>, values: &mut [f64]) {
         let n = map.local.len();
         let len = map.eq_len;
         let slots = &self.slots[map.slot_start..map.slot_start + len * len];
         if !map.has_slave {
             for i in 0..n {
-                let Local::Direct(a) = map.local[i] else { continue };
+                let Local::Direct(a) = map.local[i] else {
+                    continue;
+                };
                 if a == NONE {
                     continue;
                 }
                 for j in 0..n {
-                    let Local::Direct(b) = map.local[j] else { continue };
+                    let Local::Direct(b) = map.local[j] else {
+                        continue;
+                    };
                     if b == NONE {
                         continue;
                     }
@@ -465,7 +464,10 @@ pub fn element_response(
                 *k = (kt + kt.transpose()) * 0.5;
             }
         }
-        ElementDef::Cable { nodes: [a, b], stay } => {
+        ElementDef::Cable {
+            nodes: [a, b],
+            stay,
+        } => {
             let l0 = model.length(e);
             let p = model.stays[*stay].props(l0);
             let c = &state.cable[id];

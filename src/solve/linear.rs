@@ -33,6 +33,8 @@ pub struct Factor {
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     mem: MemBuffer,
+    /// Number of right-hand sides the workspace `mem` can solve at once.
+    rhs_capacity: usize,
     /// Original equation of each pivot, in elimination order.
     perm_fwd: Vec<usize>,
     /// Number of numeric factorisations done.
@@ -44,7 +46,8 @@ pub struct Factor {
 impl Factor {
     /// Analyse the upper-triangular CSC pattern (`col_ptr`, `row_idx`) once.
     pub fn new(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Self {
-        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr.to_vec(), None, row_idx.to_vec());
+        let pattern =
+            SymbolicSparseColMat::new_checked(n, n, col_ptr.to_vec(), None, row_idx.to_vec());
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()
@@ -70,6 +73,7 @@ impl Factor {
             symbolic,
             l_values,
             mem: MemBuffer::new(req),
+            rhs_capacity: 1,
             perm_fwd,
             factorizations: 0,
             negative_pivots: 0,
@@ -167,6 +171,28 @@ impl Factor {
         let rhs = MatMut::from_column_major_slice_mut(b, self.n, 1);
         ldlt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack);
     }
+
+    /// Solve `A X = B` in place for the `ncols` columns of `b` (column-major, `n × ncols`)
+    /// with the last factorisation. The workspace grows once to the largest `ncols` asked.
+    pub fn solve_many_in_place(&mut self, b: &mut [f64], ncols: usize) {
+        assert_eq!(
+            b.len(),
+            self.n * ncols,
+            "right-hand side block of the wrong size"
+        );
+        if ncols > self.rhs_capacity {
+            let req = self
+                .symbolic
+                .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default())
+                .or(self.symbolic.solve_in_place_scratch::<f64>(ncols, Par::Seq));
+            self.mem = MemBuffer::new(req);
+            self.rhs_capacity = ncols;
+        }
+        let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
+        let stack = MemStack::new(&mut self.mem);
+        let rhs = MatMut::from_column_major_slice_mut(b, self.n, ncols);
+        ldlt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack);
+    }
 }
 
 #[cfg(test)]
@@ -209,7 +235,9 @@ mod tests {
         let (_, _, vshift) = tridiag(n, 1.05);
         f.factorize(&vshift).unwrap();
         let expect = (1..=n)
-            .filter(|&k| 1.05 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < 0.0)
+            .filter(|&k| {
+                1.05 - 2.0 * (k as f64 * std::f64::consts::PI / (n as f64 + 1.0)).cos() < 0.0
+            })
             .count();
         assert!(expect > 5);
         assert_eq!(f.negative_pivots, expect);

@@ -1,10 +1,12 @@
 //! What is *done* to a model: DOF numbering, sparse assembly, linear solution, nonlinear
-//! statics and the initial-shape method. Algorithms borrow a [`crate::model::Model`] and a
+//! statics, the initial-shape method and modal analysis. Algorithms borrow a [`crate::model::Model`] and a
 //! [`State`]; matrices and factorisations live in their own workspaces.
 
 pub mod assembly;
 pub mod dofs;
+pub mod eigen;
 pub mod linear;
+pub mod modal;
 pub mod shape;
 pub mod state;
 pub mod statics;

@@ -3,7 +3,7 @@
 //! checkpointed and resumed.
 
 use crate::model::element::cable::CableCommit;
-use crate::model::element::vec3::{exp_so3, mat_mul, M3, IDENTITY};
+use crate::model::element::vec3::{exp_so3, mat_mul, IDENTITY, M3};
 use crate::model::{ElementDef, Model};
 use serde::{Deserialize, Serialize};
 
@@ -51,7 +51,8 @@ impl State {
         let fresh = State::undeformed(model);
         self.u.extend_from_slice(&fresh.u[self.u.len()..]);
         self.rot.extend_from_slice(&fresh.rot[self.rot.len()..]);
-        self.cable.extend_from_slice(&fresh.cable[self.cable.len()..]);
+        self.cable
+            .extend_from_slice(&fresh.cable[self.cable.len()..]);
     }
 
     /// Current position of node `i`.

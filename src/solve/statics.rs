@@ -127,7 +127,11 @@ pub fn model_size(model: &Model) -> f64 {
 /// one-element stay, re-evaluate Ernst's modulus at the committed tension).
 pub fn commit_cables(model: &Model, state: &mut State) {
     for (id, e) in model.elements.iter().enumerate() {
-        if let ElementDef::Cable { nodes: [a, b], stay } = e {
+        if let ElementDef::Cable {
+            nodes: [a, b],
+            stay,
+        } = e
+        {
             let (x1, x2) = (state.position(model, *a), state.position(model, *b));
             let l = norm(&sub(&x2, &x1));
             let p = model.stays[*stay].props(model.length(e));
@@ -195,7 +199,8 @@ impl<'m> StaticSolver<'m> {
     /// Residual `λF − f_int` in equation space (into `self.r`); returns (‖r‖, scale).
     fn residual(&mut self, state: &State, lambda: f64, with_tangent: bool) -> (f64, f64) {
         let values = with_tangent.then_some(self.values.as_mut_slice());
-        self.asm.resisting(self.model, state, &mut self.fnode, values);
+        self.asm
+            .resisting(self.model, state, &mut self.fnode, values);
         let mut fe2 = 0.0;
         let mut fi2 = 0.0;
         for ((r, f), fe) in self.rnode.iter_mut().zip(&self.fnode).zip(&self.fext) {

@@ -199,14 +199,14 @@ fn force_generic<T: Real>(
         &scale(vs[2] / ln, &r2),
     );
     let fn_ = scale(axial, &r1);
-    let global = |v: &V3<T>| add(&add(&scale(v[0], &r1), &scale(v[1], &r2)), &scale(v[2], &r3));
-    let k = vs[0] / (qc2 * 2.0);
-    let spin_term = |qi: &V3<T>| {
-        sub(
-            &scale(k * dot(qi, &r2), &r1),
-            &scale(k * dot(qi, &r1), &r2),
+    let global = |v: &V3<T>| {
+        add(
+            &add(&scale(v[0], &r1), &scale(v[1], &r2)),
+            &scale(v[2], &r3),
         )
     };
+    let k = vs[0] / (qc2 * 2.0);
+    let spin_term = |qi: &V3<T>| sub(&scale(k * dot(qi, &r2), &r1), &scale(k * dot(qi, &r1), &r2));
     let fw1 = sub(&global(&v1), &spin_term(&q1));
     let fw2 = sub(&global(&v2), &spin_term(&q2));
     let fu2 = add(&fn_, &fx);
@@ -240,16 +240,8 @@ pub fn tangent(p: &BeamProps, g: &BeamGeom, t: &BeamTrial) -> SMatrix<f64, 12, 1
     let x0 = SVector::<f64, 12>::zeros();
     let (_, jac) = jacobian(
         |d: SVector<DualSVec64<12>, 12>| {
-            let u1 = [
-                d[0] + t.u1[0],
-                d[1] + t.u1[1],
-                d[2] + t.u1[2],
-            ];
-            let u2 = [
-                d[6] + t.u2[0],
-                d[7] + t.u2[1],
-                d[8] + t.u2[2],
-            ];
+            let u1 = [d[0] + t.u1[0], d[1] + t.u1[1], d[2] + t.u1[2]];
+            let u2 = [d[6] + t.u2[0], d[7] + t.u2[1], d[8] + t.u2[2]];
             let rn1 = spin_first_order(&[d[3], d[4], d[5]], t.rot1);
             let rn2 = spin_first_order(&[d[9], d[10], d[11]], t.rot2);
             let (f, _) = force_generic(p, g, u1, u2, &rn1, &rn2);

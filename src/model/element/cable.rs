@@ -51,7 +51,12 @@ pub fn basic_force(p: &CableProps, c: &CableCommit, l: f64) -> f64 {
 }
 
 /// Resisting force (node 1 then node 2, global) at positions `x1`, `x2`, and the force P.
-pub fn resisting_force(p: &CableProps, c: &CableCommit, x1: &V3<f64>, x2: &V3<f64>) -> ([f64; 6], f64) {
+pub fn resisting_force(
+    p: &CableProps,
+    c: &CableCommit,
+    x1: &V3<f64>,
+    x2: &V3<f64>,
+) -> ([f64; 6], f64) {
     let d = sub(x2, x1);
     let l = norm(&d);
     let n = scale(1.0 / l, &d);
