@@ -86,7 +86,7 @@ impl Default for ModalOptions {
             below_hz: None,
             shift_hz: 0.0,
             method: Method::Auto,
-            block: 4,
+            block: 8,
             window: 120,
             tol: 1e-10,
         }

@@ -123,6 +123,44 @@ fn view_mut(x: &mut [f64], n: usize, k: usize) -> MatMut<'_, f64> {
     MatMut::from_column_major_slice_mut(&mut x[..n * k], n, k)
 }
 
+/// `w ← w − X (Mx)ᵀ w` over basis columns `from..to` of `(x, mx)` (classical Gram–Schmidt
+/// in the M-inner product, two matrix products). The coefficients are left in `h`
+/// (`ncols × (to − from)`, column-major: entry `(c, r)` for column c, basis vector r).
+fn project(
+    w: &mut [f64],
+    n: usize,
+    ncols: usize,
+    (x, mx): (&[f64], &[f64]),
+    (from, to): (usize, usize),
+    h: &mut Vec<f64>,
+) {
+    let m = to.saturating_sub(from);
+    if m == 0 {
+        return;
+    }
+    if h.len() < ncols * m {
+        h.resize(ncols * m, 0.0);
+    }
+    let mut ht = view_mut(h, ncols, m);
+    // hᵀ = Wᵀ (M X): the small matrix on the left is the faster orientation.
+    matmul(
+        ht.as_mut(),
+        Accum::Replace,
+        view(w, n, ncols).transpose(),
+        MatRef::from_column_major_slice(&mx[from * n..to * n], n, m),
+        1.0,
+        Par::Seq,
+    );
+    matmul(
+        view_mut(w, n, ncols),
+        Accum::Add,
+        MatRef::from_column_major_slice(&x[from * n..to * n], n, m),
+        ht.as_ref().transpose(),
+        -1.0,
+        Par::Seq,
+    );
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -161,69 +199,54 @@ impl Lanczos {
         !self.exhausted && (self.blocks + 2) * self.b <= self.cap
     }
 
-    /// Orthogonalise the `ncols` columns of `w` twice against the deflation vectors and
-    /// the first `kq` basis vectors (CGS2). Returns nothing; when `diag` is given the
-    /// coefficients on basis columns `[diag, diag + ncols)` are accumulated into it
-    /// (`ncols × ncols`, column-major), which is the block `A_j`.
+    /// Orthogonalise the `ncols` columns of `w` (or of `s`, if `w_is_s`) against the first
+    /// `kq` basis vectors and the deflation vectors. Columns `local..kq` (the current and
+    /// previous blocks, against which a Lanczos vector has large components) are removed
+    /// first, twice; then one global pass removes the rounding-level rest, repeated once
+    /// if a column lost more than 30% of its norm in it (the DGKS criterion). When `diag`
+    /// is given, the coefficients on basis columns `[d0, d0 + ncols)` are accumulated into
+    /// it (`ncols × ncols`, column-major): the block `A_j`.
     fn orthogonalise(
         &mut self,
         w_is_s: bool,
         ncols: usize,
-        kq: usize,
+        (local, kq): (usize, usize),
         defl: &Deflation,
         mut diag: Option<(usize, &mut [f64])>,
     ) {
         let n = self.n;
         let nd = defl.len(n);
-        if self.hd.len() < nd * ncols {
-            self.hd.resize(nd * ncols, 0.0);
-        }
         let w = if w_is_s { &mut self.s } else { &mut self.w };
-        for _ in 0..2 {
-            if nd > 0 {
-                let mut hd = view_mut(&mut self.hd, nd, ncols);
-                matmul(
-                    hd.as_mut(),
-                    Accum::Replace,
-                    view(&defl.mx, n, nd).transpose(),
-                    view(w, n, ncols),
-                    1.0,
-                    Par::Seq,
-                );
-                matmul(
-                    view_mut(w, n, ncols),
-                    Accum::Add,
-                    view(&defl.x, n, nd),
-                    hd.as_ref(),
-                    -1.0,
-                    Par::Seq,
-                );
-            }
-            if kq > 0 {
-                let mut h = view_mut(&mut self.h, kq, ncols);
-                matmul(
-                    h.as_mut(),
-                    Accum::Replace,
-                    view(&self.p, n, kq).transpose(),
-                    view(w, n, ncols),
-                    1.0,
-                    Par::Seq,
-                );
-                matmul(
-                    view_mut(w, n, ncols),
-                    Accum::Add,
-                    view(&self.q, n, kq),
-                    h.as_ref(),
-                    -1.0,
-                    Par::Seq,
-                );
-                if let Some((d0, a)) = diag.as_mut() {
-                    for c in 0..ncols {
-                        for r in 0..ncols {
-                            a[c * ncols + r] += h[(*d0 + r, c)];
+        let h = &mut self.h;
+        let mut collect = |h: &[f64], from: usize, to: usize| {
+            if let Some((d0, a)) = diag.as_mut() {
+                for r in 0..ncols {
+                    let j = *d0 + r;
+                    if j >= from && j < to {
+                        for c in 0..ncols {
+                            a[c * ncols + r] += h[(j - from) * ncols + c];
                         }
                     }
                 }
+            }
+        };
+        for _ in 0..2 {
+            project(w, n, ncols, (&self.q, &self.p), (local, kq), h);
+            collect(h, local, kq);
+        }
+        let norms = |w: &[f64]| -> Vec<f64> {
+            (0..ncols)
+                .map(|c| dot(&w[c * n..(c + 1) * n], &w[c * n..(c + 1) * n]).sqrt())
+                .collect()
+        };
+        for _ in 0..2 {
+            let before = norms(w);
+            project(w, n, ncols, (&defl.x, &defl.mx), (0, nd), &mut self.hd);
+            project(w, n, ncols, (&self.q, &self.p), (0, kq), h);
+            collect(h, 0, kq);
+            let after = norms(w);
+            if before.iter().zip(&after).all(|(b, a)| *a >= 0.7 * b) {
+                break;
             }
         }
     }
@@ -248,7 +271,7 @@ impl Lanczos {
         let scale = dot(&y, &x).max(0.0).sqrt();
         // The first column of s is the working vector.
         self.s[..n].copy_from_slice(&y);
-        self.orthogonalise(true, 1, kq + c, defl, None);
+        self.orthogonalise(true, 1, (kq + c, kq + c), defl, None);
         y.copy_from_slice(&self.s[..n]);
         op.mass.mul(&y, &mut x, 1);
         let nrm = dot(&y, &x).max(0.0).sqrt();
@@ -324,7 +347,7 @@ impl Lanczos {
         }
         op.mass.mul(&self.s, &mut self.w, b);
         op.solve(&mut self.w, b);
-        self.orthogonalise(false, b, 0, defl, None);
+        self.orthogonalise(false, b, (0, 0), defl, None);
         op.mass.mul(&self.w, &mut self.s, b);
         self.tscale = (0..b)
             .map(|c| dot(&self.w[c * n..(c + 1) * n], &self.s[c * n..(c + 1) * n]))
@@ -348,7 +371,13 @@ impl Lanczos {
         op.solve(&mut self.w, b);
         let mut a = std::mem::take(&mut self.a);
         a.fill(0.0);
-        self.orthogonalise(false, b, j0 + b, defl, Some((j0, &mut a)));
+        self.orthogonalise(
+            false,
+            b,
+            (j0.saturating_sub(b), j0 + b),
+            defl,
+            Some((j0, &mut a)),
+        );
         for c in 0..b {
             for r in 0..b {
                 let v = 0.5 * (a[c * b + r] + a[r * b + c]);
