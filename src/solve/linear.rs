@@ -33,6 +33,8 @@ pub struct Factor {
     symbolic: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     mem: MemBuffer,
+    /// Number of right-hand sides the workspace `mem` can solve at once.
+    rhs_capacity: usize,
     /// Original equation of each pivot, in elimination order.
     perm_fwd: Vec<usize>,
     /// Number of numeric factorisations done.
@@ -71,6 +73,7 @@ impl Factor {
             symbolic,
             l_values,
             mem: MemBuffer::new(req),
+            rhs_capacity: 1,
             perm_fwd,
             factorizations: 0,
             negative_pivots: 0,
@@ -166,6 +169,28 @@ impl Factor {
         let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
         let stack = MemStack::new(&mut self.mem);
         let rhs = MatMut::from_column_major_slice_mut(b, self.n, 1);
+        ldlt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack);
+    }
+
+    /// Solve `A X = B` in place for the `ncols` columns of `b` (column-major, `n × ncols`)
+    /// with the last factorisation. The workspace grows once to the largest `ncols` asked.
+    pub fn solve_many_in_place(&mut self, b: &mut [f64], ncols: usize) {
+        assert_eq!(
+            b.len(),
+            self.n * ncols,
+            "right-hand side block of the wrong size"
+        );
+        if ncols > self.rhs_capacity {
+            let req = self
+                .symbolic
+                .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default())
+                .or(self.symbolic.solve_in_place_scratch::<f64>(ncols, Par::Seq));
+            self.mem = MemBuffer::new(req);
+            self.rhs_capacity = ncols;
+        }
+        let ldlt = LdltRef::new(&self.symbolic, &self.l_values);
+        let stack = MemStack::new(&mut self.mem);
+        let rhs = MatMut::from_column_major_slice_mut(b, self.n, ncols);
         ldlt.solve_in_place_with_conj(Conj::No, rhs, Par::Seq, stack);
     }
 }
