@@ -5,6 +5,7 @@
 //! next to the registration, so that `help("name")`, `stayrail doc` and the test that runs
 //! every example all read the same list.
 
+pub mod modal_api;
 pub mod model_api;
 pub mod opts;
 pub mod plot_api;
@@ -179,6 +180,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
     model_api::register(api);
+    modal_api::register(api);
     plot_api::register(api);
 }
 
