@@ -16,3 +16,4 @@ pub mod script;
 pub use error::{Error, Result};
 pub mod model;
 pub mod solve;
+pub mod track;

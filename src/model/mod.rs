@@ -327,6 +327,51 @@ impl Model {
         Ok(self.elements.len() - 1)
     }
 
+    /// Split beam element `e` at the fractions `at` of its length (strictly increasing,
+    /// inside (0, 1)): new nodes are placed on the chord, element `e` keeps its id and ends
+    /// at the first new node, and the remaining pieces are appended with the same material,
+    /// section and frame. Returns the node ids along the beam, both ends included.
+    pub fn split_beam(&mut self, e: usize, at: &[f64]) -> Result<Vec<usize>> {
+        let Some(ElementDef::Beam {
+            nodes: [a, b],
+            material,
+            section,
+            frame,
+        }) = self.elements.get(e).cloned()
+        else {
+            return Err(Error::input(format!("split: element {e} is not a beam")));
+        };
+        if at.windows(2).any(|w| w[0] >= w[1]) || at.iter().any(|&t| !(t > 0.0 && t < 1.0)) {
+            return Err(Error::input(format!(
+                "split: fractions must increase strictly inside (0, 1), got {at:?}"
+            )));
+        }
+        let (xa, xb) = (self.nodes[a], self.nodes[b]);
+        let mut chain = vec![a];
+        for &t in at {
+            chain.push(self.add_node([
+                xa[0] + t * (xb[0] - xa[0]),
+                xa[1] + t * (xb[1] - xa[1]),
+                xa[2] + t * (xb[2] - xa[2]),
+            ])?);
+        }
+        chain.push(b);
+        for (k, w) in chain.windows(2).enumerate() {
+            let piece = ElementDef::Beam {
+                nodes: [w[0], w[1]],
+                material,
+                section,
+                frame,
+            };
+            if k == 0 {
+                self.elements[e] = piece;
+            } else {
+                self.elements.push(piece);
+            }
+        }
+        Ok(chain)
+    }
+
     /// Add a spring–dashpot between nodes `a` and `b`; returns the element id.
     pub fn add_spring(&mut self, a: usize, b: usize, k: [f64; 3], c: [f64; 3]) -> Result<usize> {
         self.check_node("spring", a)?;

@@ -10,6 +10,7 @@ pub mod model_api;
 pub mod opts;
 pub mod plot_api;
 pub mod run;
+pub mod track_api;
 
 use crate::Error;
 use rhai::{Dynamic, Engine, EvalAltResult, FuncRegistration, Position};
@@ -181,6 +182,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 fn register_all(api: &mut Api) {
     model_api::register(api);
     modal_api::register(api);
+    track_api::register(api);
     plot_api::register(api);
 }
 

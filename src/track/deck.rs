@@ -1,0 +1,300 @@
+//! A ballasted two-layer track laid on a deck line (Zhu et al. 2019, Table 1): two rails as
+//! beams on rail pads, half-sleepers as lumped masses, ballast springs from the
+//! half-sleepers to the deck, and the same track continued on rigid ground for an approach
+//! length before and after the bridge, so a train can enter in equilibrium.
+//!
+//! Choices, stated:
+//! * Sleepers sit on deck nodes: the deck beams under the track are split at the sleeper
+//!   positions (every `spacing` metres of deck line), so each ballast spring acts on a deck
+//!   node. The split keeps the deck's element ids (the first piece of a beam keeps its id).
+//! * Each rail seat is one half-sleeper node (3 DOFs, mass `sleeper_mass`), joined to its
+//!   rail node by a pad and to the deck by a ballast spring. The ballast spring's deck end
+//!   is a rigid-link slave of the deck node, offset to the rail's side and down to the deck
+//!   line, so the deck's torsion is loaded as the rails' side is.
+//! * Axes of the spring values: x along the track (longitudinal), y lateral, z vertical
+//!   (global axes; the deck line is taken to run along +x).
+//! * The ballast's mass (density × `ballast_area` × sleeper spacing) is lumped on the deck
+//!   nodes under it, on the bridge only: the approach's ballast rests on the ground.
+//! * Rail torsion is held at the rail ends only (rx fixed at the first and last rail node);
+//!   the pads carry translations, as in the usual two-layer model.
+
+use crate::model::{ElementDef, Material, Model, Section};
+use crate::{Error, Result};
+
+/// Rail properties; the default is the CHN60 rail (VTCM `RailParams`, see
+/// `shared/reference`): 60.64 kg/m, E 2.059e11 Pa, Iy 3.217e-5 m⁴ (vertical bending),
+/// Iz 5.24e-6 m⁴. The torsion constant 2.0e-6 m⁴ is an assumption (not in the reference).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RailProps {
+    /// Material of the rail steel.
+    pub material: Material,
+    /// Section of the rail (local z = global z: `iy` is vertical bending).
+    pub section: Section,
+}
+
+impl Default for RailProps {
+    fn default() -> Self {
+        let rho = 7860.0;
+        let a = 60.64 / rho;
+        RailProps {
+            material: Material {
+                e: 2.059e11,
+                nu: 0.3,
+                rho,
+            },
+            section: Section {
+                a,
+                iy: 3.217e-5,
+                iz: 5.24e-6,
+                j: 2.0e-6,
+                ip: 3.741e-5,
+                extra_mass: 0.0,
+            },
+        }
+    }
+}
+
+/// Spring–dashpot constants in x (longitudinal), y (lateral), z (vertical).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layer {
+    /// Stiffness (N/m).
+    pub k: [f64; 3],
+    /// Damping (N·s/m).
+    pub c: [f64; 3],
+}
+
+/// The track to lay.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackSpec {
+    /// Deck line: node ids in order, consecutive ones joined by deck beams.
+    pub deck: Vec<usize>,
+    /// Distance between the rail centrelines (m).
+    pub gauge: f64,
+    /// Sleeper spacing (m).
+    pub spacing: f64,
+    /// Height of the rails above the deck line (m).
+    pub height: f64,
+    /// Length of track on rigid ground before and after the bridge (m).
+    pub approach: f64,
+    /// Rail properties.
+    pub rail: RailProps,
+    /// Rail pad per rail seat (Table 1: k 50/280/50 MN/m, c 10/50/10 kN·s/m in x/y/z).
+    pub pad: Layer,
+    /// Ballast per rail seat (Table 1: k 40/120/40 MN/m, c 52/70/52 kN·s/m in x/y/z).
+    pub ballast: Layer,
+    /// Mass of one half-sleeper (kg).
+    pub sleeper_mass: f64,
+    /// Ballast density (kg/m³).
+    pub ballast_density: f64,
+    /// Ballast cross-section carried by the deck (m²).
+    pub ballast_area: f64,
+}
+
+impl TrackSpec {
+    /// The paper's track (Table 1) on the given deck line, with the defaults above.
+    pub fn new(deck: Vec<usize>) -> Self {
+        TrackSpec {
+            deck,
+            gauge: 1.5,
+            spacing: 0.6,
+            height: 0.6,
+            approach: 30.0,
+            rail: RailProps::default(),
+            pad: Layer {
+                k: [50e6, 280e6, 50e6],
+                c: [10e3, 50e3, 10e3],
+            },
+            ballast: Layer {
+                k: [40e6, 120e6, 40e6],
+                c: [52e3, 70e3, 52e3],
+            },
+            sleeper_mass: 125.5,
+            ballast_density: 1800.0,
+            ballast_area: 1.2,
+        }
+    }
+}
+
+/// The track as laid: what a train runs on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Rail nodes, left rail (y > 0) then right rail, in running order (+x).
+    pub rail_nodes: [Vec<usize>; 2],
+    /// Rail beam elements, left then right, in running order.
+    pub rail_elements: [Vec<usize>; 2],
+    /// Half-sleeper nodes under the left and right rail.
+    pub sleepers: [Vec<usize>; 2],
+    /// Track coordinate (x) of each rail node.
+    pub x: Vec<f64>,
+    /// Where the deck part of the track begins and ends (x).
+    pub bridge: [f64; 2],
+    /// The deck node under each sleeper station on the bridge, in running order.
+    pub deck_nodes: Vec<usize>,
+}
+
+/// Lay `spec` on `model`; returns the track.
+pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
+    let ctx = "track";
+    if spec.deck.len() < 2 {
+        return Err(Error::input(format!(
+            "{ctx}: 'deck' needs at least two deck nodes, got {}",
+            spec.deck.len()
+        )));
+    }
+    for (k, v) in [
+        ("gauge", spec.gauge),
+        ("spacing", spec.spacing),
+        ("sleeper_mass", spec.sleeper_mass),
+    ] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(Error::input(format!("{ctx}: '{k}' must be > 0, got {v}")));
+        }
+    }
+    for (k, v) in [
+        ("approach", spec.approach),
+        ("ballast_density", spec.ballast_density),
+        ("ballast_area", spec.ballast_area),
+    ] {
+        if !(v >= 0.0 && v.is_finite()) {
+            return Err(Error::input(format!("{ctx}: '{k}' must be >= 0, got {v}")));
+        }
+    }
+    spec.rail.material.check()?;
+    spec.rail.section.check()?;
+    for &n in &spec.deck {
+        model.check_node(ctx, n)?;
+    }
+    // The deck beams joining consecutive deck nodes, and the deck line's stations.
+    let mut beams = Vec::with_capacity(spec.deck.len() - 1);
+    for w in spec.deck.windows(2) {
+        let e = model
+            .elements
+            .iter()
+            .position(|e| {
+                matches!(e, ElementDef::Beam { nodes, .. }
+                    if *nodes == [w[0], w[1]] || *nodes == [w[1], w[0]])
+            })
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "{ctx}: deck nodes {} and {} are not joined by a beam",
+                    w[0], w[1]
+                ))
+            })?;
+        let (xa, xb) = (model.nodes[w[0]], model.nodes[w[1]]);
+        if xb[0] <= xa[0] {
+            return Err(Error::input(format!(
+                "{ctx}: the deck line must run towards +x; node {} (x = {}) follows node {} (x = {})",
+                w[1], xb[0], w[0], xa[0]
+            )));
+        }
+        beams.push(e);
+    }
+    // Sleepers every `spacing` along x from the first deck node; split the deck beams there.
+    let x0 = model.nodes[spec.deck[0]][0];
+    let x1 = model.nodes[*spec.deck.last().expect("two nodes")][0];
+    let tol = 1e-6 * spec.spacing;
+    let on_station = |x: f64| {
+        let k = ((x - x0) / spec.spacing).round();
+        (x - x0 - k * spec.spacing).abs() < tol
+    };
+    let mut stations_on_deck: Vec<(f64, usize)> = Vec::new();
+    for (k, &e) in beams.iter().enumerate() {
+        let (a, b) = (spec.deck[k], spec.deck[k + 1]);
+        let (xa, xb) = (model.nodes[a][0], model.nodes[b][0]);
+        // Stations strictly inside the beam, as fractions from a to b.
+        let mut xs = Vec::new();
+        let mut st = ((xa - x0) / spec.spacing).floor() as i64;
+        loop {
+            let x = x0 + st as f64 * spec.spacing;
+            if x >= xb - tol {
+                break;
+            }
+            if x > xa + tol {
+                xs.push(x);
+            }
+            st += 1;
+        }
+        if xs.is_empty() {
+            continue;
+        }
+        // Fractions along the beam's own node order.
+        let ElementDef::Beam { nodes, .. } = model.elements[e] else {
+            unreachable!("checked above");
+        };
+        let reversed = nodes[0] == b;
+        let at: Vec<f64> = if reversed {
+            xs.iter().rev().map(|x| (xb - x) / (xb - xa)).collect()
+        } else {
+            xs.iter().map(|x| (x - xa) / (xb - xa)).collect()
+        };
+        let mut chain = model.split_beam(e, &at)?;
+        if reversed {
+            chain.reverse();
+        }
+        stations_on_deck.extend(xs.iter().copied().zip(chain[1..].iter().copied()));
+    }
+    for &n in &spec.deck {
+        if on_station(model.nodes[n][0]) {
+            stations_on_deck.push((model.nodes[n][0], n));
+        }
+    }
+    stations_on_deck.sort_by(|p, q| p.0.total_cmp(&q.0));
+    let deck_at: Vec<usize> = stations_on_deck.iter().map(|p| p.1).collect();
+    let mat = model.add_material(spec.rail.material)?;
+    let sec = model.add_section(spec.rail.section)?;
+    let napp = (spec.approach / spec.spacing).round() as usize;
+    let half = spec.gauge / 2.0;
+    let mut track = Track {
+        rail_nodes: [Vec::new(), Vec::new()],
+        rail_elements: [Vec::new(), Vec::new()],
+        sleepers: [Vec::new(), Vec::new()],
+        x: Vec::new(),
+        bridge: [x0, x1],
+        deck_nodes: deck_at.clone(),
+    };
+    // Stations: approach before, deck, approach after; each with its deck node (if any)
+    // and the deck line's height.
+    let z_in = model.nodes[spec.deck[0]][2];
+    let z_out = model.nodes[*spec.deck.last().expect("two nodes")][2];
+    let mut stations: Vec<(f64, Option<usize>, f64)> = Vec::new();
+    for k in (1..=napp).rev() {
+        stations.push((x0 - k as f64 * spec.spacing, None, z_in));
+    }
+    for &d in &deck_at {
+        stations.push((model.nodes[d][0], Some(d), model.nodes[d][2]));
+    }
+    let x_last = stations.last().map_or(x1, |s| s.0);
+    for k in 1..=napp {
+        stations.push((x_last + k as f64 * spec.spacing, None, z_out));
+    }
+    for &(x, deck, z) in &stations {
+        track.x.push(x);
+        for (side, y) in [(0, half), (1, -half)] {
+            let rail = model.add_node([x, y, z + spec.height])?;
+            let sleeper = model.add_node([x, y, z + 0.5 * spec.height])?;
+            model.add_mass(sleeper, spec.sleeper_mass)?;
+            model.add_spring(rail, sleeper, spec.pad.k, spec.pad.c)?;
+            let base = model.add_node([x, y, z])?;
+            match deck {
+                Some(d) => model.add_rigid(d, base)?,
+                None => model.fix(base, "all")?,
+            }
+            model.add_spring(sleeper, base, spec.ballast.k, spec.ballast.c)?;
+            if let Some(&prev) = track.rail_nodes[side].last() {
+                let e = model.add_beam(prev, rail, mat, sec, Some([0.0, 0.0, 1.0]))?;
+                track.rail_elements[side].push(e);
+            }
+            track.rail_nodes[side].push(rail);
+            track.sleepers[side].push(sleeper);
+        }
+        if let Some(d) = deck {
+            model.add_mass(d, spec.ballast_density * spec.ballast_area * spec.spacing)?;
+        }
+    }
+    for side in 0..2 {
+        let r = &track.rail_nodes[side];
+        model.fix(r[0], "rx")?;
+        model.fix(r[r.len() - 1], "rx")?;
+    }
+    Ok(track)
+}
