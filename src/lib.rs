@@ -11,6 +11,7 @@ pub mod interrupt;
 pub mod output;
 pub mod plot;
 pub mod repl;
+pub mod results;
 pub mod script;
 
 pub use error::{Error, Result};

@@ -370,6 +370,42 @@ impl Assembler {
         }
     }
 
+    /// Assemble the damping matrix of the spring dashpots (upper triangle, zeroed first).
+    /// Rayleigh damping is built by the transient solver from the mass and stiffness.
+    pub fn damping(&self, model: &Model, state: &State, values: &mut [f64]) {
+        values.fill(0.0);
+        let mut c = SMatrix::<f64, 12, 12>::zeros();
+        for (id, e) in model.elements.iter().enumerate() {
+            if let ElementDef::Spring { c: cs, .. } = e {
+                if cs.iter().all(|&x| x == 0.0) {
+                    continue;
+                }
+                c.fill(0.0);
+                c.fixed_view_mut::<6, 6>(0, 0).copy_from(&spring::matrix(cs));
+                self.scatter(&self.elems[id], state, &c, values);
+            }
+        }
+    }
+
+    /// `y = A x` for a symmetric matrix `A` stored as this pattern's upper triangle.
+    pub fn sym_mul(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        for j in 0..self.neq() {
+            let xj = x[j];
+            let mut acc = 0.0;
+            let (s, e) = (self.col_ptr[j], self.col_ptr[j + 1]);
+            for (&i, &v) in self.row_idx[s..e].iter().zip(&values[s..e]) {
+                if i == j {
+                    acc += v * xj;
+                } else {
+                    y[i] += v * xj;
+                    acc += v * x[i];
+                }
+            }
+            y[j] += acc;
+        }
+    }
+
     /// Transfer node-space forces of rigid-link slaves to their masters
     /// (`F_m += F_s`, `M_m += r × F_s + M_s`) and gather the equation vector.
     pub fn gather(&self, state: &State, fnode: &mut [NodeVec], out: &mut [f64]) {

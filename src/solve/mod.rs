@@ -1,10 +1,13 @@
 //! What is *done* to a model: DOF numbering, sparse assembly, linear solution, nonlinear
-//! statics and the initial-shape method. Algorithms borrow a [`crate::model::Model`] and a
+//! statics, the initial-shape method, and the nonlinear transient analysis (Newmark-β /
+//! HHT-α with moving axle loads). Algorithms borrow a [`crate::model::Model`] and a
 //! [`State`]; matrices and factorisations live in their own workspaces.
 
 pub mod assembly;
 pub mod dofs;
 pub mod linear;
+pub mod moving;
+pub mod newmark;
 pub mod shape;
 pub mod state;
 pub mod statics;

@@ -1,0 +1,517 @@
+//! Results of transient runs: recorders that stream chosen nodes and cables to a CSV file
+//! as the run goes (memory stays bounded however long the run), envelopes of every node,
+//! run statistics, and the [`History`] handle that scripts read.
+//!
+//! The CSV file is written under a temporary name (`.name.partial`) and renamed when the
+//! run ends, so a half-written file never looks complete. Its columns are `time`, then for
+//! each recorded node `n{id}_{disp|vel|acc}_{ux|uy|uz|rx|ry|rz}` (18 columns), then for each
+//! recorded cable `c{id}_s{k}` (tension of segment k, N). Rotations are recorded as the
+//! rotation vector (log of the rotation matrix, rad); angular velocities and accelerations
+//! are spatial. A rigid-link slave reports the motion its master gives it
+//! (`v_s = v_m + ω × r`, `a_s = a_m + α × r + ω × (ω × r)`).
+
+use crate::model::element::vec3::{cross, mat_vec};
+use crate::model::{Model, DOF_NAMES};
+use crate::output::tmp_path;
+use crate::solve::assembly::Assembler;
+use crate::solve::dofs::{NodeDofs, NONE};
+use crate::solve::newmark::TransientState;
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::io::{BufRead, BufReader, BufWriter, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The direction index (0..6) of a name: ux uy uz rx ry rz (also x y z).
+pub fn dof_index(name: &str) -> Result<usize> {
+    let n = match name {
+        "x" => "ux",
+        "y" => "uy",
+        "z" => "uz",
+        other => other,
+    };
+    DOF_NAMES.iter().position(|d| *d == n).ok_or_else(|| {
+        Error::input(format!(
+            "unknown direction '{name}'; accepted: ux uy uz rx ry rz"
+        ))
+    })
+}
+
+/// Which motion quantity a series holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Quantity {
+    /// Displacement (m) or rotation vector (rad).
+    Disp,
+    /// Velocity (m/s, rad/s).
+    Vel,
+    /// Acceleration (m/s², rad/s²).
+    Acc,
+}
+
+impl Quantity {
+    /// Column-name word.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Disp => "disp",
+            Quantity::Vel => "vel",
+            Quantity::Acc => "acc",
+        }
+    }
+}
+
+/// What to record and where to stream it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecordSpec {
+    /// Nodes whose displacement, velocity and acceleration (all six directions) are recorded.
+    pub nodes: Vec<usize>,
+    /// Stays (cable ids) whose segment tensions are recorded.
+    pub cables: Vec<usize>,
+    /// The CSV file the records stream into.
+    pub file: PathBuf,
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct RunStats {
+    /// Time steps completed.
+    pub steps: usize,
+    /// Sub-steps completed (equals `steps` when no step was cut).
+    pub substeps: usize,
+    /// Step halvings made.
+    pub cuts: usize,
+    /// Newton iterations (linear solves) of the converged sub-steps.
+    pub iterations: usize,
+    /// Numeric factorisations.
+    pub factorizations: usize,
+    /// Wall time of the run (s).
+    pub wall_time: f64,
+    /// Number of equations.
+    pub dofs: usize,
+}
+
+/// Minimum and maximum of every node's six displacements over the run (rotations as
+/// rotation vectors).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Envelope {
+    /// Per node: minimum of ux uy uz rx ry rz.
+    pub min: Vec<[f64; 6]>,
+    /// Per node: maximum.
+    pub max: Vec<[f64; 6]>,
+}
+
+/// Displacement, velocity and acceleration of node `n` (six directions each).
+fn node_motion(asm: &Assembler, ts: &TransientState, n: usize) -> [[f64; 6]; 3] {
+    let st = &ts.state;
+    let mut out = [[0.0; 6]; 3];
+    let rv = st.rotation_vector(n);
+    for d in 0..3 {
+        out[0][d] = st.u[n][d];
+        out[0][3 + d] = rv[d];
+    }
+    let own = |eq: &[usize; 6], x: &[f64]| -> [f64; 6] {
+        std::array::from_fn(|d| if eq[d] == NONE { 0.0 } else { x[eq[d]] })
+    };
+    match asm.dofs.nodes[n] {
+        NodeDofs::Own(eq) => {
+            out[1] = own(&eq, &ts.vel);
+            out[2] = own(&eq, &ts.acc);
+        }
+        NodeDofs::Slave { master, offset } => {
+            if let NodeDofs::Own(eq) = asm.dofs.nodes[master] {
+                let (vm, am) = (own(&eq, &ts.vel), own(&eq, &ts.acc));
+                let r = mat_vec(&st.rot[master], &offset);
+                let w = [vm[3], vm[4], vm[5]];
+                let al = [am[3], am[4], am[5]];
+                let wr = cross(&w, &r);
+                let ar = cross(&al, &r);
+                let wwr = cross(&w, &wr);
+                for d in 0..3 {
+                    out[1][d] = vm[d] + wr[d];
+                    out[1][3 + d] = vm[3 + d];
+                    out[2][d] = am[d] + ar[d] + wwr[d];
+                    out[2][3 + d] = am[3 + d];
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Streams records to disk during a run and keeps the envelopes.
+pub struct Recorder {
+    out: BufWriter<std::fs::File>,
+    file: PathBuf,
+    tmp: PathBuf,
+    nodes: Vec<usize>,
+    /// (stay, segment count) of each recorded cable.
+    cables: Vec<(usize, usize)>,
+    /// Element ids of the recorded segments, in column order.
+    segments: Vec<usize>,
+    envelope: Envelope,
+}
+
+impl Recorder {
+    /// Check the request, open the temporary file and write the header.
+    pub fn new(model: &Model, spec: &RecordSpec) -> Result<Self> {
+        for &n in &spec.nodes {
+            model.check_node("record: nodes", n)?;
+        }
+        let mut cables = Vec::with_capacity(spec.cables.len());
+        let mut segments = Vec::new();
+        for &c in &spec.cables {
+            model.check_stay("record: cables", c)?;
+            let s = &model.stays[c];
+            cables.push((c, s.elements.len()));
+            segments.extend_from_slice(&s.elements);
+        }
+        let tmp = tmp_path(&spec.file);
+        let io = |source| Error::Io {
+            path: spec.file.display().to_string(),
+            source,
+        };
+        if let Some(dir) = spec.file.parent() {
+            if !dir.as_os_str().is_empty() {
+                std::fs::create_dir_all(dir).map_err(io)?;
+            }
+        }
+        let mut out = BufWriter::with_capacity(1 << 16, std::fs::File::create(&tmp).map_err(io)?);
+        let mut header = String::from("time");
+        for &n in &spec.nodes {
+            for q in [Quantity::Disp, Quantity::Vel, Quantity::Acc] {
+                for d in DOF_NAMES {
+                    header.push_str(&format!(",n{n}_{}_{d}", q.name()));
+                }
+            }
+        }
+        for &(c, ns) in &cables {
+            for k in 0..ns {
+                header.push_str(&format!(",c{c}_s{k}"));
+            }
+        }
+        writeln!(out, "{header}").map_err(io)?;
+        let n = model.nodes.len();
+        Ok(Recorder {
+            out,
+            file: spec.file.clone(),
+            tmp,
+            nodes: spec.nodes.clone(),
+            cables,
+            segments,
+            envelope: Envelope {
+                min: vec![[f64::INFINITY; 6]; n],
+                max: vec![[f64::NEG_INFINITY; 6]; n],
+            },
+        })
+    }
+
+    fn io(&self, source: std::io::Error) -> Error {
+        Error::Io {
+            path: self.file.display().to_string(),
+            source,
+        }
+    }
+
+    /// Write one row for the state `ts` and update the envelopes (allocation-free).
+    pub fn record(&mut self, asm: &Assembler, ts: &TransientState) -> Result<()> {
+        let st = &ts.state;
+        for n in 0..st.u.len() {
+            let rv = st.rotation_vector(n);
+            let (lo, hi) = (&mut self.envelope.min[n], &mut self.envelope.max[n]);
+            for d in 0..6 {
+                let x = if d < 3 { st.u[n][d] } else { rv[d - 3] };
+                lo[d] = lo[d].min(x);
+                hi[d] = hi[d].max(x);
+            }
+        }
+        let res = (|| -> std::io::Result<()> {
+            write!(self.out, "{}", ts.time)?;
+            for &n in &self.nodes {
+                for q in node_motion(asm, ts, n) {
+                    for x in q {
+                        write!(self.out, ",{x}")?;
+                    }
+                }
+            }
+            for &e in &self.segments {
+                write!(self.out, ",{}", st.cable[e].force)?;
+            }
+            writeln!(self.out)
+        })();
+        res.map_err(|e| self.io(e))
+    }
+
+    /// Flush, rename the file to its final name and return the history handle.
+    pub fn finish(self, stats: RunStats, last: TransientState) -> Result<History> {
+        let Recorder {
+            out,
+            file,
+            tmp,
+            nodes,
+            cables,
+            envelope,
+            ..
+        } = self;
+        let io = |source| Error::Io {
+            path: file.display().to_string(),
+            source,
+        };
+        let f = out.into_inner().map_err(|e| io(e.into_error()))?;
+        f.sync_all().map_err(io)?;
+        drop(f);
+        std::fs::rename(&tmp, &file).map_err(io)?;
+        Ok(History {
+            file,
+            nodes,
+            cables,
+            envelope,
+            stats,
+            last,
+        })
+    }
+}
+
+/// The result of a transient run: the recorded series (read back from the streamed CSV
+/// file on demand), the envelopes of every node, the statistics and the final state.
+#[derive(Debug, Clone)]
+pub struct History {
+    file: PathBuf,
+    nodes: Vec<usize>,
+    cables: Vec<(usize, usize)>,
+    envelope: Envelope,
+    stats: RunStats,
+    last: TransientState,
+}
+
+impl History {
+    /// The CSV file holding the records.
+    pub fn file(&self) -> &Path {
+        &self.file
+    }
+
+    /// Recorded nodes.
+    pub fn nodes(&self) -> &[usize] {
+        &self.nodes
+    }
+
+    /// Recorded cables (stay ids).
+    pub fn cables(&self) -> Vec<usize> {
+        self.cables.iter().map(|c| c.0).collect()
+    }
+
+    /// Statistics of the run.
+    pub fn stats(&self) -> RunStats {
+        self.stats
+    }
+
+    /// The state at the end of the run (to continue or inspect).
+    pub fn last_state(&self) -> &TransientState {
+        &self.last
+    }
+
+    /// The envelopes of every node.
+    pub fn envelopes(&self) -> &Envelope {
+        &self.envelope
+    }
+
+    /// Min and max of direction `dof` (0..6) of every node over the run.
+    pub fn envelope(&self, dof: usize) -> Result<(Vec<f64>, Vec<f64>)> {
+        if dof >= 6 {
+            return Err(Error::input(format!(
+                "envelope: direction index {dof} is not one of 0..6"
+            )));
+        }
+        Ok((
+            self.envelope.min.iter().map(|v| v[dof]).collect(),
+            self.envelope.max.iter().map(|v| v[dof]).collect(),
+        ))
+    }
+
+    /// Largest absolute displacement of `node` in direction `dof` over the run (from the
+    /// envelopes, so any node may be asked, recorded or not).
+    pub fn peak(&self, node: usize, dof: usize) -> Result<f64> {
+        if node >= self.envelope.min.len() {
+            return Err(Error::input(format!(
+                "peak: unknown node id {node} (the model has {} nodes)",
+                self.envelope.min.len()
+            )));
+        }
+        if dof >= 6 {
+            return Err(Error::input(format!(
+                "peak: direction index {dof} is not one of 0..6"
+            )));
+        }
+        Ok(self.envelope.min[node][dof]
+            .abs()
+            .max(self.envelope.max[node][dof].abs()))
+    }
+
+    /// Recorded times (s).
+    pub fn time(&self) -> Result<Vec<f64>> {
+        self.column(0)
+    }
+
+    /// A recorded motion series of `node`, direction `dof` (0..6).
+    pub fn series(&self, node: usize, q: Quantity, dof: usize) -> Result<Vec<f64>> {
+        let Some(k) = self.nodes.iter().position(|&n| n == node) else {
+            return Err(Error::input(format!(
+                "history: node {node} was not recorded (recorded nodes: {:?}); add it to record.nodes",
+                self.nodes
+            )));
+        };
+        if dof >= 6 {
+            return Err(Error::input(format!(
+                "history: direction index {dof} is not one of 0..6"
+            )));
+        }
+        let qi = match q {
+            Quantity::Disp => 0,
+            Quantity::Vel => 1,
+            Quantity::Acc => 2,
+        };
+        self.column(1 + 18 * k + 6 * qi + dof)
+    }
+
+    /// Displacement history of `node` in direction `dof`.
+    pub fn disp(&self, node: usize, dof: usize) -> Result<Vec<f64>> {
+        self.series(node, Quantity::Disp, dof)
+    }
+
+    /// Velocity history of `node` in direction `dof`.
+    pub fn vel(&self, node: usize, dof: usize) -> Result<Vec<f64>> {
+        self.series(node, Quantity::Vel, dof)
+    }
+
+    /// Acceleration history of `node` in direction `dof`.
+    pub fn acc(&self, node: usize, dof: usize) -> Result<Vec<f64>> {
+        self.series(node, Quantity::Acc, dof)
+    }
+
+    /// Tension history (N) of segment `segment` of cable `cable`.
+    pub fn tension(&self, cable: usize, segment: usize) -> Result<Vec<f64>> {
+        let mut col = 1 + 18 * self.nodes.len();
+        for &(c, ns) in &self.cables {
+            if c == cable {
+                if segment >= ns {
+                    return Err(Error::input(format!(
+                        "history: cable {cable} has {ns} segments (0..{}), not segment {segment}",
+                        ns - 1
+                    )));
+                }
+                return self.column(col + segment);
+            }
+            col += ns;
+        }
+        Err(Error::input(format!(
+            "history: cable {cable} was not recorded (recorded cables: {:?}); add it to record.cables",
+            self.cables()
+        )))
+    }
+
+    /// Copy the records to `path` (whole: temporary file, then rename).
+    pub fn save_csv(&self, path: &Path) -> Result<()> {
+        let io = |source| Error::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() {
+                std::fs::create_dir_all(dir).map_err(io)?;
+            }
+        }
+        let tmp = tmp_path(path);
+        std::fs::copy(&self.file, &tmp).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    /// Read column `k` of the records.
+    fn column(&self, k: usize) -> Result<Vec<f64>> {
+        let io = |source| Error::Io {
+            path: self.file.display().to_string(),
+            source,
+        };
+        let f = std::fs::File::open(&self.file).map_err(io)?;
+        let mut out = Vec::new();
+        for (i, line) in BufReader::new(f).lines().enumerate().skip(1) {
+            let line = line.map_err(io)?;
+            let field = line.split(',').nth(k).ok_or_else(|| {
+                Error::input(format!(
+                    "{}: line {} has no column {k}",
+                    self.file.display(),
+                    i + 1
+                ))
+            })?;
+            out.push(field.parse::<f64>().map_err(|_| {
+                Error::input(format!(
+                    "{}: line {}: '{field}' is not a number",
+                    self.file.display(),
+                    i + 1
+                ))
+            })?);
+        }
+        Ok(out)
+    }
+}
+
+/// Progress of a long run on stderr: a line redrawn with `\r` (simulated time, steps/s,
+/// expected finish) on a terminal; one line per stage otherwise.
+pub struct Progress {
+    enabled: bool,
+    tty: bool,
+    total: usize,
+    dt: f64,
+    start: Instant,
+    last: Instant,
+    drawn: bool,
+}
+
+impl Progress {
+    /// A progress display for `total` steps of `dt`; silent unless `enabled`.
+    pub fn new(enabled: bool, total: usize, dt: f64) -> Self {
+        let now = Instant::now();
+        Progress {
+            enabled,
+            tty: std::io::stderr().is_terminal(),
+            total,
+            dt,
+            start: now,
+            last: now,
+            drawn: false,
+        }
+    }
+
+    /// Print a stage line (both on and off a terminal).
+    pub fn stage(&mut self, msg: &str) {
+        if self.enabled {
+            eprintln!("{msg}");
+        }
+    }
+
+    /// Redraw the progress line (at most five times a second; terminals only).
+    pub fn update(&mut self, step: usize, time: f64) {
+        if !(self.enabled && self.tty) {
+            return;
+        }
+        let now = Instant::now();
+        if now.duration_since(self.last).as_secs_f64() < 0.2 && step < self.total {
+            return;
+        }
+        self.last = now;
+        let el = now.duration_since(self.start).as_secs_f64().max(1e-9);
+        let rate = step as f64 / el;
+        let eta = (self.total.saturating_sub(step)) as f64 / rate.max(1e-9);
+        eprint!(
+            "\rtransient: t = {time:.3} / {:.3} s  {rate:.0} steps/s  finish in {:.0} s   ",
+            self.total as f64 * self.dt,
+            eta
+        );
+        self.drawn = true;
+    }
+
+    /// Erase the progress line.
+    pub fn clear(&mut self) {
+        if self.drawn {
+            eprint!("\r{:78}\r", "");
+            self.drawn = false;
+        }
+    }
+}

@@ -1,0 +1,855 @@
+//! Nonlinear transient analysis: Newmark-β (and its HHT-α variant) with Newton iterations.
+//!
+//! # Equations
+//!
+//! With `g(u, t) = F(t) − f_int(u)` (external minus resisting forces, gathered into the
+//! equations; `F` is the static load of the model — self-weight and nodal loads, which stay
+//! applied — plus the time-dependent nodal loads and the moving axle loads), each step
+//! `t_n → t_{n+1} = t_n + h` solves the HHT-α equation (Hilber, Hughes & Taylor 1977)
+//!
+//! `M a₁ + (1+α)(C v₁ − g₁) − α(C v₀ − g₀) = 0`,   α ∈ [−1/3, 0]
+//!
+//! (α = 0 is plain Newmark) with the Newmark relations in the step increment `Δ = u₁ − u₀`:
+//!
+//! `a₁ = (Δ − h v₀ − h²(½ − β) a₀)/(β h²)`,   `v₁ = v₀ + h((1 − γ) a₀ + γ a₁)`.
+//!
+//! Defaults are the average-acceleration rule β = ¼, γ = ½ (unconditionally stable, no
+//! numerical damping); [`TransientOptions::with_hht`] sets β = (1 − α)²/4, γ = ½ − α, which
+//! damps spurious high modes while keeping second-order accuracy.
+//!
+//! Newton iterations on `Δ` use the effective tangent
+//! `K_eff = (1+α) K_T + M/(β h²) + (1+α) γ/(β h) · C`.
+//! They are converged when both `‖r‖ ≤ tol_force · max(‖F‖, ‖f_int‖, ‖M a‖)` (the largest
+//! value met so far in the run, so that a quiet instant is not judged on round-off) and the last
+//! correction satisfies `max|δu| ≤ tol_disp · L_ref`, `max|δθ| ≤ tol_disp` (rad), as in
+//! [`super::statics`]. The iteration is a modified Newton method: the factorisation of
+//! `K_eff` is kept — across iterations and across steps — while the residual falls by at
+//! least `refactor_ratio` per iteration, and rebuilt at the current state when it does not
+//! (or when the step size changes). A step that does not converge is reverted to the last
+//! committed state and retried as two half steps, down to `max_cuts` halvings; then the run
+//! stops with [`Error::NoConvergence`] naming the time, the step, the residual and the worst
+//! node and direction.
+//!
+//! # Rotations
+//!
+//! Nodal rotations are updated multiplicatively (`R ← exp(S(δθ))·R`, spatial spins). The
+//! rotational entries of `Δ`, `v` and `a` are the spatial incremental rotation of the step
+//! (the sum of the Newton spins), the spatial angular velocity and the spatial angular
+//! acceleration, related by the same Newmark formulas as translations — the usual spatial
+//! form of Newmark for rotations (Simo & Vu-Quoc 1988, with the mass matrix kept in the
+//! frame as built, so that the small gyroscopic terms of the deck's rotary inertia are
+//! neglected).
+//!
+//! # Damping
+//!
+//! `C = a0·M + a1·K0 + C_springs`: Rayleigh damping with the stiffness part taken from the
+//! **initial tangent** `K0` at the start state (the self-weight state after statics),
+//! fixed for the run — this avoids spurious damping forces from geometric changes and
+//! cable stiffness fluctuations — plus the spring dashpots. `(a0, a1)` may be given, or
+//! follow from a ratio ζ at two frequencies: `a0 = 2ζω₁ω₂/(ω₁+ω₂)`, `a1 = 2ζ/(ω₁+ω₂)`.
+//! The mass matrix is assembled once, at the start state.
+
+use super::assembly::{Assembler, NodeVec};
+use super::dofs::{NodeDofs, NONE};
+use super::linear::{Factor, FactorError};
+use super::moving::{MovingLoad, MovingPath};
+use super::state::State;
+use super::statics::{commit_cables, external_load, model_size};
+use crate::model::{Model, DOF_NAMES};
+use crate::results::{History, Progress, RecordSpec, Recorder, RunStats};
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Damping of a transient analysis (added to the spring dashpots, which always act).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Damping {
+    /// No Rayleigh damping.
+    None,
+    /// Rayleigh damping `C = a0·M + a1·K0` with given coefficients (1/s and s).
+    Rayleigh {
+        /// Mass-proportional coefficient (1/s).
+        a0: f64,
+        /// Stiffness-proportional coefficient (s).
+        a1: f64,
+    },
+    /// Rayleigh damping with ratio `zeta` at the frequencies `f1` and `f2` (Hz).
+    Ratio {
+        /// Damping ratio (e.g. 0.02).
+        zeta: f64,
+        /// First frequency (Hz).
+        f1: f64,
+        /// Second frequency (Hz).
+        f2: f64,
+    },
+}
+
+impl Damping {
+    /// The Rayleigh coefficients `(a0, a1)`:
+    /// `a0 = 2ζω₁ω₂/(ω₁+ω₂)`, `a1 = 2ζ/(ω₁+ω₂)` with `ω = 2πf`.
+    pub fn coefficients(&self) -> Result<(f64, f64)> {
+        match *self {
+            Damping::None => Ok((0.0, 0.0)),
+            Damping::Rayleigh { a0, a1 } => {
+                for (k, v) in [("a0", a0), ("a1", a1)] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(Error::input(format!(
+                            "transient: damping '{k}' must be >= 0, got {v}"
+                        )));
+                    }
+                }
+                Ok((a0, a1))
+            }
+            Damping::Ratio { zeta, f1, f2 } => {
+                if !(zeta.is_finite() && (0.0..1.0).contains(&zeta)) {
+                    return Err(Error::input(format!(
+                        "transient: damping 'zeta' must lie in [0, 1), got {zeta}"
+                    )));
+                }
+                for (k, v) in [("f1", f1), ("f2", f2)] {
+                    if !(v.is_finite() && v > 0.0) {
+                        return Err(Error::input(format!(
+                            "transient: damping '{k}' must be > 0 (Hz), got {v}"
+                        )));
+                    }
+                }
+                let (w1, w2) = (
+                    2.0 * std::f64::consts::PI * f1,
+                    2.0 * std::f64::consts::PI * f2,
+                );
+                Ok((2.0 * zeta * w1 * w2 / (w1 + w2), 2.0 * zeta / (w1 + w2)))
+            }
+        }
+    }
+}
+
+/// A time-dependent nodal load: `value(t)` interpolated linearly in a table, zero outside
+/// `[times[0], times[last]]` (end the table with the value to hold if it should last).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeLoad {
+    /// Node id.
+    pub node: usize,
+    /// Direction index 0..6 (ux uy uz rx ry rz; N or N·m).
+    pub dof: usize,
+    /// Times (s), strictly increasing.
+    pub times: Vec<f64>,
+    /// Load values at those times.
+    pub values: Vec<f64>,
+}
+
+impl TimeLoad {
+    /// The load at time `t`.
+    pub fn value(&self, t: f64) -> f64 {
+        let ts = &self.times;
+        if ts.is_empty() || t < ts[0] || t > ts[ts.len() - 1] {
+            return 0.0;
+        }
+        let k = ts.partition_point(|&x| x <= t);
+        if k >= ts.len() {
+            return self.values[ts.len() - 1];
+        }
+        let (t0, t1) = (ts[k - 1], ts[k]);
+        let w = (t - t0) / (t1 - t0);
+        self.values[k - 1] + w * (self.values[k] - self.values[k - 1])
+    }
+
+    fn check(&self, model: &Model, i: usize) -> Result<()> {
+        let ctx = format!("transient: loads[{i}]");
+        model.check_node(&ctx, self.node)?;
+        if self.dof >= 6 {
+            return Err(Error::input(format!(
+                "{ctx}: dof index {} is not one of 0..6 (ux uy uz rx ry rz)",
+                self.dof
+            )));
+        }
+        if self.times.len() != self.values.len() || self.times.is_empty() {
+            return Err(Error::input(format!(
+                "{ctx}: 'times' ({}) and 'values' ({}) must be non-empty and of equal length",
+                self.times.len(),
+                self.values.len()
+            )));
+        }
+        if self
+            .times
+            .iter()
+            .chain(&self.values)
+            .any(|x| !x.is_finite())
+        {
+            return Err(Error::input(format!(
+                "{ctx}: times and values must be finite"
+            )));
+        }
+        if self.times.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(Error::input(format!(
+                "{ctx}: 'times' must be strictly increasing"
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One prescribed initial value: node, direction index (0..6), value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NodeValue {
+    /// Node id.
+    pub node: usize,
+    /// Direction index 0..6 (ux uy uz rx ry rz).
+    pub dof: usize,
+    /// Value (m or rad; m/s or rad/s).
+    pub value: f64,
+}
+
+/// Initial conditions added to the start state: displacements (applied as an increment,
+/// rotations as spins) and velocities.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Initial {
+    /// Initial displacement increments.
+    pub disp: Vec<NodeValue>,
+    /// Initial velocities.
+    pub vel: Vec<NodeValue>,
+}
+
+/// How the Newton iterations treat the tangent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum NewtonMode {
+    /// Keep the factorisation while the residual falls by at least `ratio` per iteration;
+    /// refactor at the current state otherwise.
+    Modified {
+        /// Required residual reduction per iteration (e.g. 0.1).
+        ratio: f64,
+    },
+    /// Refactor the tangent at every iteration.
+    Full,
+}
+
+/// Options of a transient analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransientOptions {
+    /// Time step (s).
+    pub dt: f64,
+    /// Duration (s); the run makes `round(duration/dt)` steps.
+    pub duration: f64,
+    /// Newmark β.
+    pub beta: f64,
+    /// Newmark γ.
+    pub gamma: f64,
+    /// HHT α ∈ [−1/3, 0] (0 = plain Newmark).
+    pub alpha: f64,
+    /// Rayleigh damping.
+    pub damping: Damping,
+    /// A moving set of axle loads.
+    pub moving: Option<MovingLoad>,
+    /// Time-dependent nodal loads.
+    pub loads: Vec<TimeLoad>,
+    /// Initial displacement and velocity added to the start state.
+    pub initial: Initial,
+    /// Relative residual tolerance.
+    pub tol_force: f64,
+    /// Correction tolerance (relative to the model size; rad for rotations).
+    pub tol_disp: f64,
+    /// Newton iterations allowed per step.
+    pub max_iter: usize,
+    /// How many times a step may be halved.
+    pub max_cuts: usize,
+    /// Modified or full Newton.
+    pub newton: NewtonMode,
+    /// Show progress on stderr (a redrawn line on a terminal, a line per stage otherwise).
+    pub progress: bool,
+}
+
+impl Default for TransientOptions {
+    fn default() -> Self {
+        TransientOptions {
+            dt: 0.005,
+            duration: 1.0,
+            beta: 0.25,
+            gamma: 0.5,
+            alpha: 0.0,
+            damping: Damping::None,
+            moving: None,
+            loads: Vec::new(),
+            initial: Initial::default(),
+            tol_force: 1e-6,
+            tol_disp: 1e-8,
+            max_iter: 25,
+            max_cuts: 6,
+            newton: NewtonMode::Modified { ratio: 0.1 },
+            progress: true,
+        }
+    }
+}
+
+impl TransientOptions {
+    /// Switch to HHT-α with the matching β = (1 − α)²/4, γ = ½ − α.
+    pub fn with_hht(mut self, alpha: f64) -> Self {
+        self.alpha = alpha;
+        self.beta = (1.0 - alpha).powi(2) / 4.0;
+        self.gamma = 0.5 - alpha;
+        self
+    }
+
+    /// Number of steps of the run.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt - 1e-9).ceil().max(0.0) as usize
+    }
+
+    fn check(&self, model: &Model) -> Result<()> {
+        let bad = |k: &str, v: f64, need: &str| {
+            Err(Error::input(format!(
+                "transient: '{k}' must be {need}, got {v}"
+            )))
+        };
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return bad("dt", self.dt, "> 0 (s)");
+        }
+        if !(self.duration.is_finite() && self.duration >= self.dt) {
+            return bad("duration", self.duration, "at least dt (s)");
+        }
+        if !(self.beta.is_finite() && self.beta > 0.0 && self.beta <= 1.0) {
+            return bad("beta", self.beta, "in (0, 1] (0.25: average acceleration)");
+        }
+        if !(self.gamma.is_finite() && (0.5..=1.5).contains(&self.gamma)) {
+            return bad("gamma", self.gamma, "in [0.5, 1.5]");
+        }
+        if !(self.alpha.is_finite() && (-1.0 / 3.0 - 1e-12..=0.0).contains(&self.alpha)) {
+            return bad("alpha", self.alpha, "in [-1/3, 0] (HHT)");
+        }
+        if !(self.tol_force.is_finite() && self.tol_force > 0.0) {
+            return bad("tol_force", self.tol_force, "> 0");
+        }
+        if !(self.tol_disp.is_finite() && self.tol_disp > 0.0) {
+            return bad("tol_disp", self.tol_disp, "> 0");
+        }
+        if self.max_iter == 0 {
+            return Err(Error::input("transient: 'max_iter' must be at least 1"));
+        }
+        if let NewtonMode::Modified { ratio } = self.newton {
+            if !(ratio > 0.0 && ratio < 1.0) {
+                return bad("refactor ratio", ratio, "in (0, 1)");
+            }
+        }
+        for (i, l) in self.loads.iter().enumerate() {
+            l.check(model, i)?;
+        }
+        self.damping.coefficients()?;
+        Ok(())
+    }
+}
+
+/// The state of a transient run: displacements, rotations and committed element states,
+/// plus velocities and accelerations in equation space (rotational entries are spatial
+/// angular velocities and accelerations) and the time reached. Serialisable, so a run can
+/// be checkpointed and resumed with the same model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransientState {
+    /// Displacements, rotations and committed cable states.
+    pub state: State,
+    /// Velocity of each equation.
+    pub vel: Vec<f64>,
+    /// Acceleration of each equation.
+    pub acc: Vec<f64>,
+    /// Time reached (s).
+    pub time: f64,
+    /// Steps completed.
+    pub step: usize,
+}
+
+/// Why one (sub-)step failed.
+enum StepFailure {
+    /// Did not converge: (relative residual, worst equation).
+    Diverged(f64, usize),
+    /// Hard error (singular matrix, interrupt).
+    Fatal(Error),
+}
+
+/// A Newmark / HHT-α integrator bound to one model: pattern, constant matrices,
+/// factorisation and every work vector, all allocated once.
+pub struct Newmark<'m> {
+    model: &'m Model,
+    opts: TransientOptions,
+    /// The assembler (DOF map and pattern).
+    pub asm: Assembler,
+    factor: Factor,
+    moving: Option<MovingPath>,
+    /// Mass matrix at the start state (upper triangle).
+    mass: Vec<f64>,
+    /// Damping matrix (upper triangle).
+    damp: Vec<f64>,
+    kt: Vec<f64>,
+    keff: Vec<f64>,
+    fstatic: Vec<NodeVec>,
+    fext: Vec<NodeVec>,
+    fint: Vec<NodeVec>,
+    rnode: Vec<NodeVec>,
+    /// Gathered `F − f_int` at the current iterate.
+    g: Vec<f64>,
+    r: Vec<f64>,
+    work: Vec<f64>,
+    delta: Vec<f64>,
+    vel0: Vec<f64>,
+    acc0: Vec<f64>,
+    /// `C v₀ − g₀` of the last committed state (the HHT term).
+    hist: Vec<f64>,
+    committed: State,
+    /// Step size of the current factorisation (NaN: none).
+    factor_h: f64,
+    /// The largest force scale met so far (the residual test is relative to it).
+    f_ref: f64,
+    l_ref: f64,
+    t0: f64,
+    /// Counters of the run so far.
+    pub stats: RunStats,
+}
+
+impl<'m> Newmark<'m> {
+    /// Prepare an integrator for `model` starting from `start` (usually the self-weight
+    /// state after statics): assemble the mass and damping matrices, apply the initial
+    /// conditions, and find the initial acceleration from `M a = F − f_int − C v` (zero
+    /// when the start is in equilibrium). Returns the integrator and the initial state.
+    pub fn new(
+        model: &'m Model,
+        start: &State,
+        opts: &TransientOptions,
+    ) -> Result<(Self, TransientState)> {
+        opts.check(model)?;
+        let asm = Assembler::new(model)?;
+        let neq = asm.neq();
+        if neq == 0 {
+            return Err(Error::input(
+                "transient: the model has no free degree of freedom (add nodes and elements, or free some supports)",
+            ));
+        }
+        let mut state = start.clone();
+        state.extend_to(model);
+        let factor = Factor::new(neq, &asm.col_ptr, &asm.row_idx);
+        let moving = opts
+            .moving
+            .as_ref()
+            .map(|m| MovingPath::new(model, m))
+            .transpose()?;
+        let n = model.nodes.len();
+        let nnz = asm.nnz();
+        let mut nm = Newmark {
+            model,
+            opts: opts.clone(),
+            factor,
+            moving,
+            mass: vec![0.0; nnz],
+            damp: vec![0.0; nnz],
+            kt: vec![0.0; nnz],
+            keff: vec![0.0; nnz],
+            fstatic: external_load(model),
+            fext: vec![[0.0; 6]; n],
+            fint: vec![[0.0; 6]; n],
+            rnode: vec![[0.0; 6]; n],
+            g: vec![0.0; neq],
+            r: vec![0.0; neq],
+            work: vec![0.0; neq],
+            delta: vec![0.0; neq],
+            vel0: vec![0.0; neq],
+            acc0: vec![0.0; neq],
+            hist: vec![0.0; neq],
+            committed: state.clone(),
+            factor_h: f64::NAN,
+            f_ref: 0.0,
+            l_ref: model_size(model),
+            t0: 0.0,
+            stats: RunStats {
+                dofs: neq,
+                ..RunStats::default()
+            },
+            asm,
+        };
+        // Initial displacement (as an increment; rotations as spins) and velocity.
+        let mut vel = vec![0.0; neq];
+        let mut dx = vec![0.0; neq];
+        for (what, list, out) in [
+            ("disp", &opts.initial.disp, &mut dx),
+            ("vel", &opts.initial.vel, &mut vel),
+        ] {
+            for nv in list.iter() {
+                let q = nm.equation(nv.node, nv.dof, what)?;
+                if !nv.value.is_finite() {
+                    return Err(Error::input(format!(
+                        "transient: initial {what} at node {} must be finite",
+                        nv.node
+                    )));
+                }
+                out[q] += nv.value;
+            }
+        }
+        nm.asm.update(&mut state, &dx);
+        // Constant matrices at the start state.
+        nm.asm.mass(model, &state, &mut nm.mass);
+        nm.asm.damping(model, &state, &mut nm.damp);
+        let (a0, a1) = opts.damping.coefficients()?;
+        if a0 != 0.0 || a1 != 0.0 {
+            nm.asm
+                .resisting(model, &state, &mut nm.fint, Some(&mut nm.kt));
+            for ((c, m), k) in nm.damp.iter_mut().zip(&nm.mass).zip(&nm.kt) {
+                *c += a0 * m + a1 * k;
+            }
+        }
+        // Initial acceleration: M a = g − C v.
+        nm.load_at(0.0);
+        let scale = nm.forces(&state);
+        nm.asm.sym_mul(&nm.damp, &vel, &mut nm.work);
+        for q in 0..neq {
+            nm.r[q] = nm.g[q] - nm.work[q];
+            nm.hist[q] = nm.work[q] - nm.g[q];
+        }
+        let rn = norm2(&nm.r);
+        let mut acc = vec![0.0; neq];
+        if !(rn / scale).is_finite() {
+            return Err(Error::input(
+                "transient: the start state gives non-finite forces",
+            ));
+        }
+        if rn > opts.tol_force * scale {
+            nm.factor.factorize(&nm.mass).map_err(|e| {
+                let FactorError::Singular { eq } = e;
+                let (node, dof) = nm.asm.dofs.describe(eq);
+                Error::input(format!(
+                    "transient: the start state is not in equilibrium (relative residual {:.3e}) and the mass matrix is singular at node {node} {dof}, so the initial acceleration is undefined; start from the static state or give that direction mass",
+                    rn / scale
+                ))
+            })?;
+            acc.copy_from_slice(&nm.r);
+            nm.factor.solve_in_place(&mut acc);
+            nm.stats.factorizations += 1;
+        }
+        nm.asm.sym_mul(&nm.mass, &acc, &mut nm.work);
+        nm.f_ref = scale.max(norm2(&nm.work));
+        nm.committed.clone_from(&state);
+        nm.vel0.copy_from_slice(&vel);
+        nm.acc0.copy_from_slice(&acc);
+        let ts = TransientState {
+            state,
+            vel,
+            acc,
+            time: 0.0,
+            step: 0,
+        };
+        Ok((nm, ts))
+    }
+
+    /// Resume from a saved transient state (it must belong to this model); the next step
+    /// starts at `ts.time`.
+    pub fn resume(&mut self, ts: &TransientState) -> Result<()> {
+        let neq = self.asm.neq();
+        if ts.vel.len() != neq || ts.acc.len() != neq || ts.state.u.len() != self.model.nodes.len()
+        {
+            return Err(Error::input(
+                "transient: the saved state does not belong to this model (sizes differ)",
+            ));
+        }
+        self.committed.clone_from(&ts.state);
+        self.vel0.copy_from_slice(&ts.vel);
+        self.acc0.copy_from_slice(&ts.acc);
+        self.t0 = ts.time - ts.step as f64 * self.opts.dt;
+        self.load_at(ts.time);
+        self.f_ref = self.forces(&ts.state);
+        self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
+        for q in 0..neq {
+            self.hist[q] = self.work[q] - self.g[q];
+        }
+        Ok(())
+    }
+
+    /// The equation of `node` direction `dof`, or an error naming why it has none.
+    fn equation(&self, node: usize, dof: usize, what: &str) -> Result<usize> {
+        self.model
+            .check_node(&format!("transient: initial {what}"), node)?;
+        let name = DOF_NAMES.get(dof).copied().unwrap_or("?");
+        match self.asm.dofs.nodes[node] {
+            NodeDofs::Own(eq) if dof < 6 && eq[dof] != NONE => Ok(eq[dof]),
+            NodeDofs::Own(_) => Err(Error::input(format!(
+                "transient: initial {what} at node {node} {name}: that direction is fixed or not a DOF of the node"
+            ))),
+            NodeDofs::Slave { master, .. } => Err(Error::input(format!(
+                "transient: initial {what} at node {node}: the node is tied to node {master}; give it at node {master}"
+            ))),
+        }
+    }
+
+    /// The mass matrix (upper triangle of the pattern of [`Self::asm`]).
+    pub fn mass_matrix(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// The damping matrix (upper triangle).
+    pub fn damping_matrix(&self) -> &[f64] {
+        &self.damp
+    }
+
+    /// The moving load bound to the model, if any.
+    pub fn moving(&self) -> Option<&MovingPath> {
+        self.moving.as_ref()
+    }
+
+    /// The options in force.
+    pub fn options(&self) -> &TransientOptions {
+        &self.opts
+    }
+
+    /// External load at time `t` in node space (into `self.fext`): the static load plus
+    /// the time-dependent nodal loads plus the moving axles. Allocation-free.
+    fn load_at(&mut self, t: f64) {
+        self.fext.copy_from_slice(&self.fstatic);
+        for l in &self.opts.loads {
+            self.fext[l.node][l.dof] += l.value(t);
+        }
+        if let Some(m) = &self.moving {
+            m.add_forces(t, &mut self.fext);
+        }
+    }
+
+    /// `g = F − f_int` in equation space at `state` (into `self.g`), with the tangent into
+    /// `self.kt` if asked; returns the force scale `max(‖F‖, ‖f_int‖)` (node space).
+    fn forces_with(&mut self, state: &State, tangent: bool) -> f64 {
+        let kt = tangent.then_some(self.kt.as_mut_slice());
+        self.asm.resisting(self.model, state, &mut self.fint, kt);
+        let (mut fe2, mut fi2) = (0.0, 0.0);
+        for ((r, f), fe) in self.rnode.iter_mut().zip(&self.fint).zip(&self.fext) {
+            for d in 0..6 {
+                r[d] = fe[d] - f[d];
+                fe2 += fe[d] * fe[d];
+                fi2 += f[d] * f[d];
+            }
+        }
+        self.asm.gather(state, &mut self.rnode, &mut self.g);
+        f64::max(fe2, fi2).sqrt().max(1e-30)
+    }
+
+    fn forces(&mut self, state: &State) -> f64 {
+        self.forces_with(state, false)
+    }
+
+    /// Trial velocity and acceleration from the step increment (Newmark relations).
+    fn kinematics(&self, h: f64, vel: &mut [f64], acc: &mut [f64]) {
+        let (b, gm) = (self.opts.beta, self.opts.gamma);
+        for q in 0..vel.len() {
+            let (v0, a0) = (self.vel0[q], self.acc0[q]);
+            // a₁ = (Δ − h v₀ − h²(½ − β) a₀)/(β h²);  v₁ = v₀ + h((1 − γ) a₀ + γ a₁).
+            let a1 = (self.delta[q] - h * v0 - h * h * (0.5 - b) * a0) / (b * h * h);
+            acc[q] = a1;
+            vel[q] = v0 + h * ((1.0 - gm) * a0 + gm * a1);
+        }
+    }
+
+    /// Residual `r = (1+α)(g − C v) − M a + α(C v₀ − g₀)` into `self.r` at the current
+    /// iterate; returns (‖r‖, scale).
+    fn residual(&mut self, ts: &mut TransientState, h: f64, tangent: bool) -> (f64, f64) {
+        let fscale = self.forces_with(&ts.state, tangent);
+        self.kinematics(h, &mut ts.vel, &mut ts.acc);
+        let al = self.opts.alpha;
+        self.asm.sym_mul(&self.mass, &ts.acc, &mut self.work);
+        let inertia = norm2(&self.work);
+        for q in 0..self.r.len() {
+            self.r[q] = -self.work[q] + (1.0 + al) * self.g[q] + al * self.hist[q];
+        }
+        self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
+        for q in 0..self.r.len() {
+            self.r[q] -= (1.0 + al) * self.work[q];
+        }
+        (norm2(&self.r), fscale.max(inertia).max(self.f_ref))
+    }
+
+    fn worst_eq(&self) -> usize {
+        (0..self.r.len())
+            .max_by(|&a, &b| self.r[a].abs().total_cmp(&self.r[b].abs()))
+            .unwrap_or(0)
+    }
+
+    /// Assemble `K_eff` at the current state (tangent already in `self.kt`) and factorise.
+    fn refactor(&mut self, h: f64) -> std::result::Result<(), StepFailure> {
+        let (b, gm, al) = (self.opts.beta, self.opts.gamma, self.opts.alpha);
+        let cm = 1.0 / (b * h * h);
+        let cc = (1.0 + al) * gm / (b * h);
+        for (((e, k), m), c) in self
+            .keff
+            .iter_mut()
+            .zip(&self.kt)
+            .zip(&self.mass)
+            .zip(&self.damp)
+        {
+            *e = (1.0 + al) * k + cm * m + cc * c;
+        }
+        if let Err(FactorError::Singular { eq }) = self.factor.factorize(&self.keff) {
+            let (node, dof) = self.asm.dofs.describe(eq);
+            return Err(StepFailure::Fatal(Error::Singular { node, dof }));
+        }
+        self.factor_h = h;
+        self.stats.factorizations += 1;
+        Ok(())
+    }
+
+    /// Newton iterations for one (sub-)step of size `h` from the committed state.
+    fn try_step(
+        &mut self,
+        ts: &mut TransientState,
+        h: f64,
+    ) -> std::result::Result<(), StepFailure> {
+        self.load_at(ts.time + h);
+        self.delta.fill(0.0);
+        let opts = &self.opts;
+        let (tol_f, tol_d, max_iter, newton) =
+            (opts.tol_force, opts.tol_disp, opts.max_iter, opts.newton);
+        let mut dx_ok = false;
+        let mut first = f64::NAN;
+        let mut prev = f64::INFINITY;
+        for k in 0..=max_iter {
+            crate::interrupt::check().map_err(StepFailure::Fatal)?;
+            let (rn, scale) = self.residual(ts, h, false);
+            let rel = rn / scale;
+            if !rel.is_finite() {
+                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+            }
+            if rel <= tol_f && dx_ok {
+                self.f_ref = scale;
+                self.stats.iterations += k;
+                return Ok(());
+            }
+            if k == max_iter {
+                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+            }
+            if first.is_nan() {
+                first = rel;
+            }
+            if rel > 1e8 * first.max(tol_f) {
+                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+            }
+            let stale = match newton {
+                NewtonMode::Full => true,
+                NewtonMode::Modified { ratio } => {
+                    self.factor_h != h || (k > 0 && rel > tol_f && rel > ratio * prev)
+                }
+            };
+            if stale {
+                self.forces_with(&ts.state, true);
+                self.refactor(h)?;
+            }
+            prev = rel;
+            self.work.copy_from_slice(&self.r);
+            self.factor.solve_in_place(&mut self.work);
+            let (mut du, mut dth) = (0.0f64, 0.0f64);
+            for (q, &(_, d)) in self.asm.dofs.eq_dof.iter().enumerate() {
+                let x = self.work[q].abs();
+                if d < 3 {
+                    du = du.max(x);
+                } else {
+                    dth = dth.max(x);
+                }
+            }
+            if !(du.is_finite() && dth.is_finite()) {
+                return Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()));
+            }
+            self.asm.update(&mut ts.state, &self.work);
+            for (d, x) in self.delta.iter_mut().zip(&self.work) {
+                *d += x;
+            }
+            dx_ok = du <= tol_d * self.l_ref && dth <= tol_d;
+        }
+        Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()))
+    }
+
+    /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
+    fn commit(&mut self, ts: &mut TransientState, h: f64) {
+        commit_cables(self.model, &mut ts.state);
+        self.committed.clone_from(&ts.state);
+        self.vel0.copy_from_slice(&ts.vel);
+        self.acc0.copy_from_slice(&ts.acc);
+        // g is that of the converged iterate (the last residual evaluated).
+        self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
+        for q in 0..self.hist.len() {
+            self.hist[q] = self.work[q] - self.g[q];
+        }
+        ts.time += h;
+    }
+
+    fn revert(&self, ts: &mut TransientState) {
+        ts.state.clone_from(&self.committed);
+        ts.vel.copy_from_slice(&self.vel0);
+        ts.acc.copy_from_slice(&self.acc0);
+    }
+
+    /// Advance one time step `dt` (sub-stepping by halves when a step fails to converge).
+    pub fn step(&mut self, ts: &mut TransientState) -> Result<()> {
+        let dt = self.opts.dt;
+        let t_end = self.t0 + (ts.step + 1) as f64 * dt;
+        let mut h = dt;
+        let mut level = 0;
+        while t_end - ts.time > 1e-9 * dt {
+            h = h.min(t_end - ts.time);
+            match self.try_step(ts, h) {
+                Ok(()) => {
+                    self.commit(ts, h);
+                    self.stats.substeps += 1;
+                }
+                Err(StepFailure::Fatal(e)) => {
+                    self.revert(ts);
+                    return Err(e);
+                }
+                Err(StepFailure::Diverged(rel, worst)) => {
+                    self.revert(ts);
+                    if level >= self.opts.max_cuts {
+                        let (node, dof) = self.asm.dofs.describe(worst);
+                        return Err(Error::NoConvergence(format!(
+                            "transient: step {} (t = {:.6} s) did not converge after {} halvings of the time step (down to {h:.3e} s): relative residual {rel:.3e}, worst DOF node {node} {dof}",
+                            ts.step + 1,
+                            ts.time + h,
+                            self.opts.max_cuts
+                        )));
+                    }
+                    level += 1;
+                    h /= 2.0;
+                    self.stats.cuts += 1;
+                }
+            }
+        }
+        ts.time = t_end;
+        ts.step += 1;
+        self.stats.steps += 1;
+        Ok(())
+    }
+}
+
+fn norm2(x: &[f64]) -> f64 {
+    x.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// Run a transient analysis of `model` from `start` for `opts.duration`, recording as
+/// `record` asks (streamed to `record.file`), and return the history handle.
+pub fn transient(
+    model: &Model,
+    start: &State,
+    opts: &TransientOptions,
+    record: &RecordSpec,
+) -> Result<History> {
+    let wall = Instant::now();
+    let (mut nm, mut ts) = Newmark::new(model, start, opts)?;
+    let steps = opts.steps();
+    let mut rec = Recorder::new(model, record)?;
+    let mut progress = Progress::new(opts.progress, steps, opts.dt);
+    progress.stage(&format!(
+        "transient: {steps} steps of {} s, {} equations",
+        opts.dt,
+        nm.asm.neq()
+    ));
+    rec.record(&nm.asm, &ts)?;
+    for _ in 0..steps {
+        if let Err(e) = nm.step(&mut ts) {
+            progress.clear();
+            return Err(e);
+        }
+        rec.record(&nm.asm, &ts)?;
+        progress.update(ts.step, ts.time);
+    }
+    nm.stats.wall_time = wall.elapsed().as_secs_f64();
+    progress.clear();
+    progress.stage(&format!(
+        "transient: done, {} steps, {} iterations, {} factorisations, {:.2} s",
+        nm.stats.steps, nm.stats.iterations, nm.stats.factorizations, nm.stats.wall_time
+    ));
+    rec.finish(nm.stats, ts)
+}

@@ -1,0 +1,538 @@
+//! Verification of the transient solver (Newmark-β / HHT-α with Newton iterations).
+//! Every reference value is computed here from its formula, never from stayrail's output.
+
+use stayrail::model::cable::StaySpec;
+use stayrail::model::element::beam;
+use stayrail::model::element::vec3::{mat_mul, M3};
+use stayrail::model::{ElementDef, Material, Model, Section};
+use stayrail::results::RecordSpec;
+use stayrail::solve::moving::{AxleLoads, MovingLoad};
+use stayrail::solve::newmark::{
+    transient, Damping, Initial, Newmark, NodeValue, TimeLoad, TransientOptions,
+};
+use stayrail::solve::statics::{external_load, StaticSolver, StaticsOptions};
+use stayrail::solve::State;
+use std::f64::consts::PI;
+
+/// A mass `m` on a spring `k` along x (node 1 free in x only).
+fn sdof(m: f64, k: f64, c: f64) -> Model {
+    let mut md = Model::new();
+    let a = md.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = md.add_node([1.0, 0.0, 0.0]).unwrap();
+    md.fix(a, "all").unwrap();
+    md.fix(b, "y z").unwrap();
+    md.add_spring(a, b, [k, 0.0, 0.0], [c, 0.0, 0.0]).unwrap();
+    md.add_mass(b, m).unwrap();
+    md
+}
+
+fn quiet(dt: f64, duration: f64) -> TransientOptions {
+    TransientOptions {
+        dt,
+        duration,
+        progress: false,
+        tol_force: 1e-11,
+        tol_disp: 1e-13,
+        ..TransientOptions::default()
+    }
+}
+
+/// Run an SDOF step by step; returns the displacement after each step (index 0 = start).
+fn run_sdof(md: &Model, opts: &TransientOptions) -> Vec<f64> {
+    let st = State::undeformed(md);
+    let (mut nm, mut ts) = Newmark::new(md, &st, opts).unwrap();
+    let mut u = vec![ts.state.u[1][0]];
+    for _ in 0..opts.steps() {
+        nm.step(&mut ts).unwrap();
+        u.push(ts.state.u[1][0]);
+    }
+    u
+}
+
+/// Times of the up-crossings of zero (linear interpolation between samples).
+fn up_crossings(u: &[f64], dt: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for i in 1..u.len() {
+        if u[i - 1] < 0.0 && u[i] >= 0.0 {
+            out.push(dt * ((i - 1) as f64 + u[i - 1] / (u[i - 1] - u[i])));
+        }
+    }
+    out
+}
+
+/// Requirement: with average acceleration the free-vibration period is elongated exactly
+/// as Newmark's formula says, Ω̄ = (2/Δt)·atan(ωΔt/2), for Δt/T = 0.01, 0.05 and 0.1
+/// (measured elongation within 1% of the predicted elongation).
+#[test]
+fn sdof_period_elongation_matches_newmark() {
+    let (m, w) = (2.0, 2.0 * PI);
+    let md = sdof(m, m * w * w, 0.0);
+    for ratio in [0.01, 0.05, 0.1] {
+        let t = 2.0 * PI / w;
+        let dt = ratio * t;
+        let mut opts = quiet(dt, 100.5 * t);
+        opts.initial = Initial {
+            disp: vec![NodeValue {
+                node: 1,
+                dof: 0,
+                value: 0.01,
+            }],
+            vel: vec![],
+        };
+        let u = run_sdof(&md, &opts);
+        let c = up_crossings(&u, dt);
+        let measured = (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64;
+        let omega_bar = 2.0 / dt * (w * dt / 2.0).atan();
+        let expected = 2.0 * PI / omega_bar;
+        let (el_m, el_e) = ((measured - t) / t, (expected - t) / t);
+        eprintln!(
+            "SDOF dt/T = {ratio}: period elongation measured {el_m:.6e}, Newmark formula {el_e:.6e}"
+        );
+        assert!(
+            (el_m - el_e).abs() <= 0.01 * el_e,
+            "dt/T = {ratio}: elongation {el_m} vs {el_e}"
+        );
+        // Amplitude is kept (no numerical damping of the average-acceleration rule).
+        let amp = u[u.len() - 2 * (1.0 / ratio) as usize..]
+            .iter()
+            .fold(0.0f64, |a, x| a.max(x.abs()));
+        assert!(amp > 0.01 * (1.0 - (PI * ratio).powi(2)) && amp < 0.01 * (1.0 + 1e-9));
+    }
+}
+
+/// Requirement: harmonic forcing of a damped SDOF (spring dashpot) reaches the closed-form
+/// steady-state amplitude (F0/k)/√((1 − r²)² + (2ζr)²) within 0.5%.
+#[test]
+fn sdof_harmonic_forcing_matches_steady_state() {
+    let (m, w, zeta) = (3.0, 2.0 * PI, 0.05);
+    let k = m * w * w;
+    let md = sdof(m, k, 2.0 * zeta * m * w);
+    let (f0, wf) = (500.0, 0.6 * w);
+    let dt = 1.0 / 200.0;
+    let duration = 60.0;
+    let n = (duration / dt) as usize + 1;
+    let times: Vec<f64> = (0..=n).map(|i| i as f64 * dt).collect();
+    let values: Vec<f64> = times.iter().map(|t| f0 * (wf * t).sin()).collect();
+    let mut opts = quiet(dt, duration);
+    opts.loads = vec![TimeLoad {
+        node: 1,
+        dof: 0,
+        times,
+        values,
+    }];
+    let u = run_sdof(&md, &opts);
+    let r = wf / w;
+    let expect = f0 / k / ((1.0 - r * r).powi(2) + (2.0 * zeta * r).powi(2)).sqrt();
+    let last = (5.0 * 2.0 * PI / wf / dt) as usize;
+    let amp = u[u.len() - last..]
+        .iter()
+        .fold(0.0f64, |a, x| a.max(x.abs()));
+    eprintln!("SDOF harmonic: steady amplitude {amp:.6e} m, closed form {expect:.6e} m");
+    assert!((amp - expect).abs() <= 0.005 * expect, "{amp} vs {expect}");
+}
+
+/// Requirement: Rayleigh damping from (ζ, f1, f2) gives the free decay of an SDOF at f1 the
+/// requested ratio (logarithmic decrement δ, ζ = δ/√(4π² + δ²)) within 2%; the same with
+/// HHT-α would add numerical damping, so this runs with average acceleration.
+#[test]
+fn rayleigh_damping_gives_requested_ratio() {
+    let (m, f) = (5.0, 1.3);
+    let w = 2.0 * PI * f;
+    let md = sdof(m, m * w * w, 0.0);
+    let zeta = 0.03;
+    let t = 1.0 / f;
+    let dt = t / 500.0;
+    let mut opts = quiet(dt, 12.0 * t);
+    opts.damping = Damping::Ratio {
+        zeta,
+        f1: f,
+        f2: 4.0 * f,
+    };
+    opts.initial.disp = vec![NodeValue {
+        node: 1,
+        dof: 0,
+        value: 0.02,
+    }];
+    let u = run_sdof(&md, &opts);
+    // Positive peaks: the largest sample of each period after the first.
+    let per = 500;
+    let peaks: Vec<f64> = (1..11)
+        .map(|c| {
+            u[c * per - per / 4..c * per + per / 4]
+                .iter()
+                .fold(f64::MIN, |a, &x| a.max(x))
+        })
+        .collect();
+    let cycles = (peaks.len() - 1) as f64;
+    let delta = (peaks[0] / peaks[peaks.len() - 1]).ln() / cycles;
+    let z = delta / (4.0 * PI * PI + delta * delta).sqrt();
+    eprintln!("Rayleigh: measured zeta {z:.6}, requested {zeta}");
+    assert!((z - zeta).abs() <= 0.02 * zeta, "{z} vs {zeta}");
+}
+
+/// A simply supported Euler–Bernoulli beam in the x–z plane: `n` elements over `l`, mass
+/// `mu` per length (no rotary inertia), bending stiffness `ei`.
+fn ss_beam(n: usize, l: f64, ei: f64, mu: f64) -> (Model, Vec<usize>) {
+    let mut md = Model::new();
+    let e = 2.1e11;
+    let mat = md
+        .add_material(Material {
+            e,
+            nu: 0.3,
+            rho: 0.0,
+        })
+        .unwrap();
+    let sec = md
+        .add_section(Section {
+            a: 0.5,
+            iy: ei / e,
+            iz: 0.2,
+            j: 0.1,
+            ip: 0.3,
+            extra_mass: mu,
+        })
+        .unwrap();
+    let nodes: Vec<usize> = (0..=n)
+        .map(|i| md.add_node([l * i as f64 / n as f64, 0.0, 0.0]).unwrap())
+        .collect();
+    for w in nodes.windows(2) {
+        md.add_beam(w[0], w[1], mat, sec, None).unwrap();
+    }
+    for &i in &nodes {
+        md.fix(i, "y rx rz").unwrap();
+    }
+    md.fix(nodes[0], "x z").unwrap();
+    md.fix(nodes[n], "z").unwrap();
+    (md, nodes)
+}
+
+/// Frýba's modal coordinate n of the moving force and its rate, during the crossing:
+/// q = v0/(n²(n² − α²))·[sin(nωt) − (α/n) sin(n²ω₁t)] (with its limit at n = α).
+fn fryba_q(n: f64, alpha: f64, w1: f64, v0: f64, t: f64) -> (f64, f64) {
+    let w = alpha * w1;
+    let wn = n * n * w1;
+    if (n * n - alpha * alpha).abs() < 1e-9 {
+        // Resonance (α = n = 1): q = v0 (sin ω₁t − ω₁t cos ω₁t)/2.
+        let q = v0 * ((w1 * t).sin() - w1 * t * (w1 * t).cos()) / 2.0;
+        let qd = v0 * w1 * w1 * t * (w1 * t).sin() / 2.0;
+        return (q, qd);
+    }
+    let c = v0 / (n * n * (n * n - alpha * alpha));
+    let q = c * ((n * w * t).sin() - alpha / n * (wn * t).sin());
+    let qd = c * n * w * ((n * w * t).cos() - (wn * t).cos());
+    (q, qd)
+}
+
+/// Frýba's midspan deflection (positive down) at time t: forced phase while the force is
+/// on the beam, free vibration of every mode after it leaves at t_e = L/c.
+fn fryba_midspan(alpha: f64, w1: f64, v0: f64, te: f64, t: f64) -> f64 {
+    let mut v = 0.0;
+    for k in 0..200 {
+        let n = (2 * k + 1) as f64;
+        let s = (n * PI / 2.0).sin();
+        let q = if t <= te {
+            fryba_q(n, alpha, w1, v0, t).0
+        } else {
+            let (qe, qde) = fryba_q(n, alpha, w1, v0, te);
+            let wn = n * n * w1;
+            qe * (wn * (t - te)).cos() + qde / wn * (wn * (t - te)).sin()
+        };
+        v += q * s;
+    }
+    v
+}
+
+/// Requirement: Frýba's moving constant force on a simply supported beam (40 elements):
+/// the midspan dynamic amplification at α = 0.1, 0.3, 0.5, 1.0 is within 1% of the series
+/// solution (forced and free phases), and the whole midspan history within 2% of the peak.
+#[test]
+fn fryba_moving_force_on_simply_supported_beam() {
+    let (n, l, ei, mu, p) = (40, 25.0, 1.05e10, 1.0e4, 1.0e5);
+    let (md, nodes) = ss_beam(n, l, ei, mu);
+    let mid = nodes[n / 2];
+    let w1 = (PI / l).powi(2) * (ei / mu).sqrt();
+    let t1 = 2.0 * PI / w1;
+    let v0 = 2.0 * p * l.powi(3) / (PI.powi(4) * ei);
+    let vst = p * l.powi(3) / (48.0 * ei);
+    let dir = std::env::temp_dir().join(format!("stayrail-fryba-{}", std::process::id()));
+    for alpha in [0.1, 0.3, 0.5, 1.0] {
+        let c = alpha * w1 * l / PI;
+        let te = l / c;
+        let dt = t1 / 400.0;
+        let mut opts = quiet(dt, te + t1);
+        opts.tol_force = 1e-9;
+        opts.tol_disp = 1e-11;
+        opts.moving = Some(MovingLoad {
+            axles: AxleLoads::new(vec![p], vec![0.0]).unwrap(),
+            path: nodes.clone(),
+            speed: c,
+            start: 0.0,
+        });
+        let file = dir.join(format!("fryba-{alpha}.csv"));
+        let rec = RecordSpec {
+            nodes: vec![mid],
+            cables: vec![],
+            file: file.clone(),
+        };
+        let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
+        let time = h.time().unwrap();
+        let uz = h.disp(mid, 2).unwrap();
+        assert_eq!(time.len(), opts.steps() + 1);
+        let model_max = uz.iter().fold(0.0f64, |a, &x| a.max(-x));
+        // The reference maximum on a fine grid of the same window.
+        let fine = 20_000;
+        let ref_max = (0..=fine)
+            .map(|i| fryba_midspan(alpha, w1, v0, te, (te + t1) * i as f64 / fine as f64))
+            .fold(0.0f64, f64::max);
+        let (daf_m, daf_r) = (model_max / vst, ref_max / vst);
+        let worst = time
+            .iter()
+            .zip(&uz)
+            .map(|(&t, &u)| (-u - fryba_midspan(alpha, w1, v0, te, t)).abs())
+            .fold(0.0f64, f64::max);
+        eprintln!(
+            "Fryba alpha = {alpha}: DAF model {daf_m:.4}, series {daf_r:.4} ({:+.3}%), history max error {:.3}% of peak; peak |uz| from envelope {:.4e}",
+            100.0 * (daf_m - daf_r) / daf_r,
+            100.0 * worst / ref_max,
+            h.peak(mid, 2).unwrap()
+        );
+        assert!(
+            (daf_m - daf_r).abs() <= 0.01 * daf_r,
+            "alpha {alpha}: DAF {daf_m} vs {daf_r}"
+        );
+        assert!(
+            worst <= 0.02 * ref_max,
+            "alpha {alpha}: history error {worst} vs peak {ref_max}"
+        );
+        assert!((h.peak(mid, 2).unwrap() - model_max).abs() <= 1e-12 * model_max);
+        assert!(file.exists());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A small cable-stayed model: a tower, a deck of beams and four MECS stays.
+fn small_cable_stayed() -> (Model, Vec<usize>) {
+    let mut md = Model::new();
+    let steel = md
+        .add_material(Material {
+            e: 2.06e11,
+            nu: 0.3,
+            rho: 7850.0,
+        })
+        .unwrap();
+    let deck = md
+        .add_section(Section {
+            a: 0.4,
+            iy: 0.6,
+            iz: 4.0,
+            j: 0.8,
+            ip: 4.6,
+            extra_mass: 2000.0,
+        })
+        .unwrap();
+    let tower = md
+        .add_section(Section {
+            a: 1.5,
+            iy: 2.0,
+            iz: 2.0,
+            j: 3.0,
+            ip: 4.0,
+            extra_mass: 0.0,
+        })
+        .unwrap();
+    let nd = 20;
+    let deck_nodes: Vec<usize> = (0..=nd)
+        .map(|i| {
+            md.add_node([-50.0 + 100.0 * i as f64 / nd as f64, 0.0, 10.0])
+                .unwrap()
+        })
+        .collect();
+    for w in deck_nodes.windows(2) {
+        md.add_beam(w[0], w[1], steel, deck, None).unwrap();
+    }
+    let base = md.add_node([0.0, 0.0, 0.0]).unwrap();
+    let top = md.add_node([0.0, 0.0, 40.0]).unwrap();
+    let mid_tower = md.add_node([0.0, 0.0, 25.0]).unwrap();
+    md.add_beam(base, deck_nodes[nd / 2], steel, tower, None)
+        .unwrap();
+    md.add_beam(deck_nodes[nd / 2], mid_tower, steel, tower, None)
+        .unwrap();
+    md.add_beam(mid_tower, top, steel, tower, None).unwrap();
+    md.fix(base, "all").unwrap();
+    md.fix(deck_nodes[0], "x y z rx").unwrap();
+    md.fix(deck_nodes[nd], "y z rx").unwrap();
+    for &k in &[2usize, 6, 14, 18] {
+        md.add_stay(
+            top,
+            deck_nodes[k],
+            StaySpec {
+                e: 1.95e11,
+                area: 0.004,
+                rho: 7850.0,
+                tension: 1.5e6,
+                segments: 4,
+                slack: false,
+            },
+        )
+        .unwrap();
+    }
+    md.set_gravity(9.81).unwrap();
+    (md, deck_nodes)
+}
+
+/// Strain energy of the model at `st` from the element laws: beams from their local
+/// forces (axial, torsion, and the bending law inverted for the local end rotations),
+/// MECS cable segments from `P = P_ref + (EA/L0)(L − L_ref)` about the reference state
+/// `refs` (the start of the run).
+fn strain_energy(md: &Model, st: &State, refs: &State) -> f64 {
+    let mut u = 0.0;
+    for (id, e) in md.elements.iter().enumerate() {
+        match e {
+            ElementDef::Beam {
+                nodes: [a, b],
+                material,
+                section,
+                frame,
+            } => {
+                let l0 = md.length(e);
+                let p = md.beam_props(*material, *section, l0);
+                let g = beam::BeamGeom {
+                    x1: md.nodes[*a],
+                    x2: md.nodes[*b],
+                    r0: *frame,
+                };
+                let t = beam::BeamTrial {
+                    u1: st.u[*a],
+                    u2: st.u[*b],
+                    rot1: &st.rot[*a],
+                    rot2: &st.rot[*b],
+                };
+                let (_, loc) = beam::resisting_force(&p, &g, &t);
+                let n = loc.axial;
+                u += n * n * l0 / (2.0 * p.ea) + loc.torque.powi(2) * l0 / (2.0 * p.gj);
+                // m = [[4k+4g, 2k−g], [2k−g, 4k+4g]]·θ with k = EI/L0, g = N·L0/30;
+                // bending energy k(2θ₁² + 2θ₁θ₂ + 2θ₂²).
+                for (ei, m) in [(p.eiy, loc.my), (p.eiz, loc.mz)] {
+                    let k = ei / l0;
+                    let gg = n * l0 / 30.0;
+                    let (d, o) = (4.0 * k + 4.0 * gg, 2.0 * k - gg);
+                    let det = d * d - o * o;
+                    let t1 = (d * m[0] - o * m[1]) / det;
+                    let t2 = (d * m[1] - o * m[0]) / det;
+                    u += k * (2.0 * t1 * t1 + 2.0 * t1 * t2 + 2.0 * t2 * t2);
+                }
+            }
+            ElementDef::Cable {
+                nodes: [a, b],
+                stay,
+            } => {
+                let s = &md.stays[*stay];
+                let ka = s.e * s.area / md.length(e);
+                let (xa, xb) = (st.position(md, *a), st.position(md, *b));
+                let len =
+                    ((xb[0] - xa[0]).powi(2) + (xb[1] - xa[1]).powi(2) + (xb[2] - xa[2]).powi(2))
+                        .sqrt();
+                let c = &refs.cable[id];
+                let dl = len - c.length;
+                u += c.force * dl + 0.5 * ka * dl * dl;
+            }
+            ElementDef::Spring { .. } => unreachable!("no springs in this model"),
+        }
+    }
+    u
+}
+
+/// The rotation vector of `r1·r0ᵀ` (small angles: axial vector with the asin series).
+fn relative_rotation(r1: &M3<f64>, r0: &M3<f64>) -> [f64; 3] {
+    let r0t: M3<f64> = std::array::from_fn(|i| std::array::from_fn(|j| r0[j][i]));
+    let q = mat_mul(r1, &r0t);
+    let a = [
+        (q[2][1] - q[1][2]) / 2.0,
+        (q[0][2] - q[2][0]) / 2.0,
+        (q[1][0] - q[0][1]) / 2.0,
+    ];
+    let s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    let c = 1.0 + s / 6.0 + 3.0 * s * s / 40.0;
+    [a[0] * c, a[1] * c, a[2] * c]
+}
+
+/// Requirement: undamped free vibration of a small cable-stayed model about its
+/// self-weight state, with average acceleration, keeps the total energy — kinetic
+/// ½vᵀMv plus strain energy minus the work of the constant static load — constant to 1e-6
+/// of the vibration energy over 1000 steps.
+///
+/// The average-acceleration rule conserves energy exactly only for linear systems; on the
+/// nonlinear model the drift is the trapezoidal-rule error of the internal forces, which
+/// was measured to scale as Δt² and as the amplitude (3.3e-5 at Δt = 10 ms with deck
+/// velocities of 5 cm/s, 8.7e-6 at 5 ms; 3.3e-6 at 10 ms and 5 mm/s). The test runs 5 mm/s
+/// at 2.5 ms. The Newton residual (relative to the self-weight forces) adds a floor that
+/// was 1e-6 at 0.5 mm/s and falls with the square of the amplitude.
+#[test]
+fn cable_stayed_free_vibration_conserves_energy() {
+    let (md, deck) = small_cable_stayed();
+    let mut st = State::undeformed(&md);
+    let mut ss = StaticSolver::new(&md).unwrap();
+    ss.solve(
+        &mut st,
+        &StaticsOptions {
+            steps: 4,
+            tol_force: 3e-11,
+            tol_disp: 1e-12,
+            ..StaticsOptions::default()
+        },
+    )
+    .unwrap();
+    let mut opts = quiet(0.0025, 2.5);
+    let mut vel = Vec::new();
+    for (i, &n) in deck.iter().enumerate().skip(1).take(deck.len() - 2) {
+        let s = (PI * i as f64 / (deck.len() - 1) as f64).sin();
+        vel.push(NodeValue {
+            node: n,
+            dof: 2,
+            value: 0.005 * s,
+        });
+        vel.push(NodeValue {
+            node: n,
+            dof: 1,
+            value: 0.002 * s,
+        });
+        vel.push(NodeValue {
+            node: n,
+            dof: 3,
+            value: 0.0002 * s,
+        });
+    }
+    opts.initial.vel = vel;
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &opts).unwrap();
+    let fstat = external_load(&md);
+    let start = ts.state.clone();
+    let kinetic = |nm: &Newmark, v: &[f64]| {
+        let mut mv = vec![0.0; v.len()];
+        nm.asm.sym_mul(nm.mass_matrix(), v, &mut mv);
+        0.5 * v.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>()
+    };
+    let t0 = kinetic(&nm, &ts.vel);
+    let u0 = strain_energy(&md, &ts.state, &start);
+    let mut work = 0.0;
+    let mut prev = ts.state.clone();
+    let mut worst = 0.0f64;
+    for _ in 0..opts.steps() {
+        nm.step(&mut ts).unwrap();
+        for (n, f) in fstat.iter().enumerate() {
+            let w = relative_rotation(&ts.state.rot[n], &prev.rot[n]);
+            for d in 0..3 {
+                work += f[d] * (ts.state.u[n][d] - prev.u[n][d]) + f[3 + d] * w[d];
+            }
+        }
+        prev.clone_from(&ts.state);
+        let e = kinetic(&nm, &ts.vel) + strain_energy(&md, &ts.state, &start) - u0 - work;
+        worst = worst.max((e - t0).abs() / t0);
+    }
+    let stats = nm.stats;
+    eprintln!(
+        "energy: initial kinetic {t0:.4} J, max relative drift {worst:.3e} over {} steps ({} iterations, {} factorisations)",
+        stats.steps, stats.iterations, stats.factorizations
+    );
+    assert!(t0 > 1.0, "the model should vibrate");
+    assert!(worst <= 1e-6, "energy drift {worst}");
+}
