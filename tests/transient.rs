@@ -536,3 +536,141 @@ fn cable_stayed_free_vibration_conserves_energy() {
     assert!(t0 > 1.0, "the model should vibrate");
     assert!(worst <= 1e-6, "energy drift {worst}");
 }
+
+/// Requirement: HHT-α (α = −0.1, β = (1 − α)²/4, γ = ½ − α) on a damped, forced linear
+/// SDOF reproduces the exact discrete response of the HHT recursion
+/// `m a₁ + (1+α)(c v₁ + k u₁ − F₁) − α(c v₀ + k u₀ − F₀) = 0` (solved here step by step as a
+/// scalar equation) to 1e-7 of the amplitude, and damps a mode with ωΔt = 10⁴ at about
+/// the spectral radius ρ∞ = (1 + α)/(1 − α) per step.
+#[test]
+fn hht_alpha_matches_its_discrete_recursion() {
+    let (m, w, alpha) = (2.0, 2.0 * PI, -0.1);
+    let (k, c) = (m * w * w, 0.3);
+    let md = sdof(m, k, c);
+    let dt = 0.05;
+    let steps = 200;
+    let times: Vec<f64> = (0..=steps).map(|i| i as f64 * dt).collect();
+    let force = |t: f64| 40.0 * (3.0 * t).sin();
+    let mut opts = quiet(dt, steps as f64 * dt).with_hht(alpha);
+    opts.loads = vec![TimeLoad {
+        node: 1,
+        dof: 0,
+        values: times.iter().map(|&t| force(t)).collect(),
+        times,
+    }];
+    opts.initial.disp = vec![NodeValue {
+        node: 1,
+        dof: 0,
+        value: 0.1,
+    }];
+    let u = run_sdof(&md, &opts);
+    let (b, g) = ((1.0 - alpha) * (1.0 - alpha) / 4.0, 0.5 - alpha);
+    let (mut u0, mut v0) = (0.1, 0.0);
+    let mut a0 = (force(0.0) - k * u0 - c * v0) / m;
+    let mut worst = 0.0f64;
+    for n in 0..steps {
+        let (t0, t1) = (n as f64 * dt, (n + 1) as f64 * dt);
+        // a₁ = A + u₁/(βh²), v₁ = V + γ u₁/(βh): affine in u₁.
+        let aa = (-u0 - dt * v0 - dt * dt * (0.5 - b) * a0) / (b * dt * dt);
+        let va = v0 + dt * ((1.0 - g) * a0 + g * aa);
+        let (ca, cv) = (1.0 / (b * dt * dt), g / (b * dt));
+        let lhs = m * ca + (1.0 + alpha) * (c * cv + k);
+        let rhs =
+            -m * aa - (1.0 + alpha) * (c * va - force(t1)) + alpha * (c * v0 + k * u0 - force(t0));
+        let u1 = rhs / lhs;
+        let (a1, v1) = (aa + ca * u1, va + cv * u1);
+        worst = worst.max((u1 - u[n + 1]).abs());
+        (u0, v0, a0) = (u1, v1, a1);
+    }
+    eprintln!("HHT: max deviation from the discrete recursion {worst:.3e} m");
+    assert!(worst <= 1e-7 * 0.1, "{worst}");
+    // High-frequency damping: ωΔt = 10⁴.
+    let ws = 1e4 / dt;
+    let stiff = sdof(1.0, ws * ws, 0.0);
+    let mut o2 = quiet(dt, 40.0 * dt).with_hht(alpha);
+    o2.initial.disp = vec![NodeValue {
+        node: 1,
+        dof: 0,
+        value: 1.0,
+    }];
+    let us = run_sdof(&stiff, &o2);
+    // The principal roots are a complex pair ρe^{±iφ}: u_n = Cρⁿcos(nφ + ψ), so
+    // D_n = u_n² − u_{n+1}u_{n−1} = C²ρ^{2n}sin²φ and ρ = (D₃₀/D₂₀)^{1/20} (the third root,
+    // about 0.11, has died out by then).
+    let dn = |n: usize| us[n] * us[n] - us[n + 1] * us[n - 1];
+    let rho = (dn(30) / dn(20)).powf(1.0 / 20.0);
+    let rho_inf = (1.0 + alpha) / (1.0 - alpha);
+    eprintln!("HHT: decay per step at w*dt = 1e4: {rho:.4}, rho_inf {rho_inf:.4}");
+    assert!(
+        (rho - rho_inf).abs() <= 0.02 * rho_inf,
+        "{rho} vs {rho_inf}"
+    );
+}
+
+/// Requirement: a step that cannot converge is reverted, sub-stepped, and then reported
+/// with the time, the step, the residual and the worst node and direction.
+#[test]
+fn non_convergence_names_time_step_node_and_direction() {
+    let md = sdof(1.0, 100.0, 0.0);
+    let mut opts = quiet(0.01, 0.1);
+    opts.max_iter = 1;
+    opts.max_cuts = 2;
+    opts.initial.disp = vec![NodeValue {
+        node: 1,
+        dof: 0,
+        value: 0.01,
+    }];
+    let st = State::undeformed(&md);
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &opts).unwrap();
+    let before = ts.clone();
+    let e = nm.step(&mut ts).unwrap_err().to_string();
+    assert!(e.contains("step 1"), "{e}");
+    assert!(e.contains("t = 0.0025"), "{e}");
+    assert!(e.contains("after 2 halvings"), "{e}");
+    assert!(e.contains("node 1 ux"), "{e}");
+    assert!(e.contains("relative residual"), "{e}");
+    assert_eq!(ts, before, "the failed step is reverted");
+    assert_eq!(nm.stats.cuts, 2);
+}
+
+/// Requirement: a run can be checkpointed (serde) and resumed: 10 + 10 steps through JSON
+/// give the same state as 20 steps straight.
+#[test]
+fn checkpoint_and_resume_give_the_same_run() {
+    let (md, nodes) = ss_beam(8, 10.0, 1e8, 500.0);
+    let mut opts = quiet(0.002, 0.04);
+    // The corotational axial force has a round-off floor of a few E·A·ε (1e-5 N here,
+    // about 1e-9 of the axle loads).
+    opts.tol_force = 1e-8;
+    opts.damping = Damping::Rayleigh { a0: 0.1, a1: 1e-4 };
+    opts.moving = Some(MovingLoad {
+        axles: AxleLoads::new(vec![2e4, 1e4], vec![0.0, 2.5]).unwrap(),
+        path: nodes,
+        speed: 80.0,
+        start: 1.0,
+    });
+    let st = State::undeformed(&md);
+    let (mut a, mut ta) = Newmark::new(&md, &st, &opts).unwrap();
+    for _ in 0..20 {
+        a.step(&mut ta).unwrap();
+    }
+    let (mut b, mut tb) = Newmark::new(&md, &st, &opts).unwrap();
+    for _ in 0..10 {
+        b.step(&mut tb).unwrap();
+    }
+    let saved = serde_json::to_string(&tb).unwrap();
+    let back = serde_json::from_str(&saved).unwrap();
+    let (mut c, _) = Newmark::new(&md, &st, &opts).unwrap();
+    c.resume(&back).unwrap();
+    let mut tc = back;
+    for _ in 0..10 {
+        c.step(&mut tc).unwrap();
+    }
+    assert_eq!(tc.step, 20);
+    assert!((tc.time - ta.time).abs() < 1e-12);
+    let scale = ta.vel.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 0.0);
+    for (x, y) in tc.vel.iter().zip(&ta.vel) {
+        assert!((x - y).abs() <= 1e-9 * scale, "{x} vs {y}");
+    }
+}

@@ -243,7 +243,8 @@ pub struct TransientOptions {
     pub loads: Vec<TimeLoad>,
     /// Initial displacement and velocity added to the start state.
     pub initial: Initial,
-    /// Relative residual tolerance.
+    /// Relative residual tolerance. It must lie above the round-off floor of the residual,
+    /// a few `E·A·ε` of the stiffest member over the force scale (ε = 2.2e-16).
     pub tol_force: f64,
     /// Correction tolerance (relative to the model size; rad for rotations).
     pub tol_disp: f64,

@@ -1,0 +1,301 @@
+//! Benchmark (not a timed test): milliseconds per time step of the nonlinear transient
+//! analysis against DOF count, on a three-span MECS cable-stayed railway bridge refined to
+//! about 2,000, 8,000 and 30,000 DOFs, crossed by a train of moving axle loads, dt = 5 ms.
+//!
+//! The same model is exported to JSON and run by `benches/opensees_bridge.py` with
+//! openseespy (SparseSYM, Newton, Newmark average acceleration) when it is installed, so
+//! that both numbers and their ratio come from one run:
+//!
+//! ```text
+//! cargo bench --bench transient              # all three sizes
+//! cargo bench --bench transient -- 1 2       # chosen refinements (1: ~2k, 2: ~8k, 3: ~30k)
+//! ```
+//!
+//! Set `STAYRAIL_BENCH_OPENSEES=0` to skip the OpenSees side.
+
+use serde_json::json;
+use stayrail::model::cable::StaySpec;
+use stayrail::model::{ElementDef, Material, Model, Section};
+use stayrail::solve::moving::{AxleLoads, MovingLoad};
+use stayrail::solve::newmark::{Damping, Newmark, TransientOptions};
+use stayrail::solve::statics::{external_load, model_size, StaticSolver, StaticsOptions};
+use stayrail::solve::State;
+use std::time::Instant;
+
+/// The bridge: spans 180 + 400 + 180 m, a spine deck beam at z = 0, two towers from
+/// z = −40 m to 120 m, 16 stays on each side of each tower (single plane), each stay with
+/// `segments` MECS segments. Deck elements of `dx` m, tower elements of `dz` m.
+struct Bridge {
+    model: Model,
+    deck: Vec<usize>,
+}
+
+fn bridge(dx: f64, dz: f64, segments: usize) -> Bridge {
+    let mut m = Model::new();
+    let steel = m
+        .add_material(Material {
+            e: 2.06e11,
+            nu: 0.3,
+            rho: 7850.0,
+        })
+        .unwrap();
+    let concrete = m
+        .add_material(Material {
+            e: 3.45e10,
+            nu: 0.2,
+            rho: 2500.0,
+        })
+        .unwrap();
+    let deck_sec = m
+        .add_section(Section {
+            a: 1.2,
+            iy: 2.5,
+            iz: 60.0,
+            j: 5.0,
+            ip: 62.5,
+            extra_mass: 15000.0,
+        })
+        .unwrap();
+    let tower_sec = m
+        .add_section(Section {
+            a: 30.0,
+            iy: 150.0,
+            iz: 150.0,
+            j: 200.0,
+            ip: 300.0,
+            extra_mass: 0.0,
+        })
+        .unwrap();
+    let length = 760.0;
+    let nd = (length / dx).round() as usize;
+    let deck: Vec<usize> = (0..=nd)
+        .map(|i| m.add_node([dx * i as f64, 0.0, 0.0]).unwrap())
+        .collect();
+    for w in deck.windows(2) {
+        m.add_beam(w[0], w[1], steel, deck_sec, None).unwrap();
+    }
+    m.fix(deck[0], "x y z rx").unwrap();
+    m.fix(deck[nd], "y z rx").unwrap();
+    let at = |x: f64| deck[(x / dx).round() as usize];
+    for xt in [180.0, 580.0] {
+        let nz = (160.0 / dz).round() as usize;
+        let mut tower = Vec::with_capacity(nz + 1);
+        for k in 0..=nz {
+            let z = -40.0 + dz * k as f64;
+            if z.abs() < 1e-9 {
+                tower.push(at(xt));
+            } else {
+                tower.push(m.add_node([xt, 0.0, z]).unwrap());
+            }
+        }
+        m.fix(tower[0], "all").unwrap();
+        for w in tower.windows(2) {
+            m.add_beam(w[0], w[1], concrete, tower_sec, None).unwrap();
+        }
+        for k in 0..16 {
+            let top = tower[((100.0 + 4.0 * k as f64) / dz).round() as usize];
+            for side in [-1.0, 1.0] {
+                let d = 20.0 + 10.0 * k as f64;
+                m.add_stay(
+                    top,
+                    at(xt + side * d),
+                    StaySpec {
+                        e: 1.95e11,
+                        area: 0.008,
+                        rho: 8000.0,
+                        tension: 4.0e6,
+                        segments,
+                        slack: false,
+                    },
+                )
+                .unwrap();
+            }
+        }
+    }
+    m.set_gravity(9.81).unwrap();
+    Bridge { model: m, deck }
+}
+
+/// A heavy-haul train: 8 wagons of 4 axles, 250 kN each (bogie centres 8.2 m, axle base
+/// 1.83 m, wagon length 12 m).
+fn train() -> AxleLoads {
+    let mut loads = Vec::new();
+    let mut offsets = Vec::new();
+    for w in 0..8 {
+        let x0 = 12.0 * w as f64 + 1.9;
+        for o in [0.0, 1.83, 8.2, 10.03] {
+            loads.push(2.5e5);
+            offsets.push(x0 + o);
+        }
+    }
+    AxleLoads::new(loads, offsets).unwrap()
+}
+
+/// Export what the OpenSees script needs: nodes, supports, beams, cable segments, the
+/// static nodal loads, damping, the train and the path segments.
+fn export(b: &Bridge, opts: &TransientOptions, a: (f64, f64), steps: usize, path: &str) {
+    let m = &b.model;
+    let fixed: Vec<Vec<u8>> = m
+        .fixed
+        .iter()
+        .map(|f| f.iter().map(|&x| x as u8).collect())
+        .collect();
+    let mut rotational = vec![false; m.nodes.len()];
+    let mut beams = Vec::new();
+    let mut cables = Vec::new();
+    for (id, e) in m.elements.iter().enumerate() {
+        match e {
+            ElementDef::Beam {
+                nodes,
+                material,
+                section,
+                frame,
+            } => {
+                rotational[nodes[0]] = true;
+                rotational[nodes[1]] = true;
+                let mt = &m.materials[*material];
+                let s = &m.sections[*section];
+                beams.push(json!({
+                    "id": id, "nodes": nodes, "E": mt.e, "G": mt.g(), "A": s.a, "Iy": s.iy,
+                    "Iz": s.iz, "J": s.j, "mass": m.element_mass_per_length(e),
+                    "vecxz": [frame[0][2], frame[1][2], frame[2][2]],
+                }));
+            }
+            ElementDef::Cable { nodes, stay } => {
+                let s = &m.stays[*stay];
+                cables.push(json!({
+                    "nodes": nodes, "E": s.e, "A": s.area, "mass": s.rho * s.area,
+                    "P0": s.tension,
+                }));
+            }
+            ElementDef::Spring { .. } => {}
+        }
+    }
+    let moving = opts.moving.as_ref().unwrap();
+    let doc = json!({
+        "nodes": m.nodes, "fixed": fixed, "rotational": rotational, "mass": m.mass,
+        "beams": beams, "cables": cables, "fstatic": external_load(m),
+        "rayleigh": [a.0, a.1], "dt": opts.dt, "steps": steps,
+        "beta": opts.beta, "gamma": opts.gamma,
+        "tol_disp": opts.tol_disp * model_size(m),
+        "axles": moving.axles.loads, "offsets": moving.axles.offsets,
+        "speed": moving.speed, "start": moving.start, "path": moving.path,
+        "static_steps": 5,
+    });
+    std::fs::write(path, serde_json::to_string(&doc).unwrap()).unwrap();
+}
+
+fn main() {
+    let args: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let levels = if args.is_empty() { vec![1, 2, 3] } else { args };
+    let opensees = std::env::var("STAYRAIL_BENCH_OPENSEES").map_or(true, |v| v != "0");
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-transient");
+    std::fs::create_dir_all(&out).unwrap();
+    println!(
+        "level   DOFs  steps  stayrail ms/step  iter/step  factorisations  OpenSees ms/step  ratio"
+    );
+    for level in levels {
+        let (dx, dz, seg, steps) = match level {
+            1 => (5.0, 4.0, 5, 200),
+            2 => (2.0, 2.0, 25, 100),
+            _ => (1.0, 1.0, 125, 40),
+        };
+        let b = bridge(dx, dz, seg);
+        let mut st = State::undeformed(&b.model);
+        let t = Instant::now();
+        StaticSolver::new(&b.model)
+            .unwrap()
+            .solve(
+                &mut st,
+                &StaticsOptions {
+                    steps: 5,
+                    ..StaticsOptions::default()
+                },
+            )
+            .unwrap();
+        let t_static = t.elapsed().as_secs_f64();
+        let damping = Damping::Ratio {
+            zeta: 0.02,
+            f1: 0.3,
+            f2: 3.0,
+        };
+        let opts = TransientOptions {
+            dt: 0.005,
+            duration: 0.005 * steps as f64,
+            damping,
+            moving: Some(MovingLoad {
+                axles: train(),
+                path: b.deck.clone(),
+                speed: 25.0,
+                start: 150.0,
+            }),
+            progress: false,
+            ..TransientOptions::default()
+        };
+        let (mut nm, mut ts) = Newmark::new(&b.model, &st, &opts).unwrap();
+        let t = Instant::now();
+        for _ in 0..steps {
+            nm.step(&mut ts).unwrap();
+        }
+        let ms = 1e3 * t.elapsed().as_secs_f64() / steps as f64;
+        let s = nm.stats;
+        let json = out.join(format!("bridge-{level}.json"));
+        export(
+            &b,
+            &opts,
+            damping.coefficients().unwrap(),
+            steps,
+            json.to_str().unwrap(),
+        );
+        // (ms/step, midspan uz at the end) of the OpenSees run.
+        let peer = if opensees {
+            let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/opensees_bridge.py");
+            match std::process::Command::new("python3")
+                .arg(script)
+                .arg(&json)
+                .output()
+            {
+                Ok(o) if o.status.success() => {
+                    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+                    let value = |key: &str| {
+                        text.lines()
+                            .find_map(|l| l.strip_prefix(key))
+                            .and_then(|v| v.trim().parse::<f64>().ok())
+                    };
+                    value("ms_per_step ").zip(value("uz_mid "))
+                }
+                Ok(o) => {
+                    eprintln!(
+                        "OpenSees run failed: {}",
+                        String::from_utf8_lossy(&o.stderr)
+                    );
+                    None
+                }
+                Err(e) => {
+                    eprintln!("OpenSees not run: {e}");
+                    None
+                }
+            }
+        } else {
+            None
+        };
+        let (peer_s, ratio_s, peer_uz) = match peer {
+            Some((p, uz)) => (
+                format!("{p:.2}"),
+                format!("{:.1}x", p / ms),
+                format!(", OpenSees {uz:.4} m"),
+            ),
+            None => ("-".into(), "-".into(), String::new()),
+        };
+        println!(
+            "{level:>5} {:>6} {steps:>6} {ms:>17.2} {:>10.2} {:>15} {peer_s:>17} {ratio_s:>6}   (statics {t_static:.1} s; final midspan uz: stayrail {:.4} m{peer_uz})",
+            s.dofs,
+            s.iterations as f64 / s.steps as f64,
+            s.factorizations,
+            ts.state.u[b.deck[b.deck.len() / 2]][2],
+        );
+    }
+}
