@@ -674,3 +674,79 @@ fn checkpoint_and_resume_give_the_same_run() {
         assert!((x - y).abs() <= 1e-9 * scale, "{x} vs {y}");
     }
 }
+
+/// Requirement: the history handle reads back what was recorded — times, node series,
+/// cable segment tensions — the envelopes cover every node, the CSV file is complete only
+/// under its final name, `save_csv` copies it, and unrecorded items are refused by name.
+#[test]
+fn history_reads_back_records_and_envelopes() {
+    let (md, deck) = small_cable_stayed();
+    let mut st = State::undeformed(&md);
+    StaticSolver::new(&md)
+        .unwrap()
+        .solve(
+            &mut st,
+            &StaticsOptions {
+                steps: 4,
+                ..StaticsOptions::default()
+            },
+        )
+        .unwrap();
+    let mut opts = quiet(0.01, 0.3);
+    opts.tol_force = 1e-8;
+    opts.damping = Damping::Ratio {
+        zeta: 0.02,
+        f1: 0.5,
+        f2: 5.0,
+    };
+    opts.moving = Some(MovingLoad {
+        axles: AxleLoads::new(vec![2e5; 4], vec![0.0, 2.0, 10.0, 12.0]).unwrap(),
+        path: deck.clone(),
+        speed: 40.0,
+        start: 5.0,
+    });
+    let dir = std::env::temp_dir().join(format!("stayrail-hist-{}", std::process::id()));
+    let file = dir.join("run.csv");
+    let mid = deck[5];
+    let rec = RecordSpec {
+        nodes: vec![mid],
+        cables: vec![1],
+        file: file.clone(),
+    };
+    let h = transient(&md, &st, &opts, &rec).unwrap();
+    assert!(file.exists() && !dir.join(".run.csv.partial").exists());
+    let t = h.time().unwrap();
+    assert_eq!(t.len(), 31);
+    assert!((t[30] - 0.3).abs() < 1e-12);
+    let uz = h.disp(mid, 2).unwrap();
+    assert!(
+        (uz[0] - st.u[mid][2]).abs() < 1e-12,
+        "the first row is the start state"
+    );
+    let last = h.last_state();
+    assert!((uz[30] - last.state.u[mid][2]).abs() <= 1e-12 * uz[30].abs());
+    let seg = md.stays[1].elements[2];
+    let tension = h.tension(1, 2).unwrap();
+    assert_eq!(tension[0], st.cable[seg].force);
+    assert_eq!(tension[30], last.state.cable[seg].force);
+    let (lo, hi) = h.envelope(2).unwrap();
+    assert_eq!(lo.len(), md.nodes.len());
+    let umin = uz.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!((lo[mid] - umin).abs() < 1e-15 && hi[mid] >= lo[mid]);
+    assert_eq!(h.peak(mid, 2).unwrap(), lo[mid].abs().max(hi[mid].abs()));
+    assert_eq!(h.vel(mid, 2).unwrap().len(), 31);
+    assert_eq!(h.acc(mid, 2).unwrap().len(), 31);
+    let s = h.stats();
+    assert_eq!(s.steps, 30);
+    assert!(s.iterations >= 30 && s.factorizations >= 1 && s.wall_time > 0.0);
+    let copy = dir.join("copy.csv");
+    h.save_csv(&copy).unwrap();
+    assert_eq!(std::fs::read(&copy).unwrap(), std::fs::read(&file).unwrap());
+    let e = h.disp(deck[3], 2).unwrap_err().to_string();
+    assert!(e.contains("node 3 was not recorded"), "{e}");
+    let e = h.tension(0, 0).unwrap_err().to_string();
+    assert!(e.contains("cable 0 was not recorded"), "{e}");
+    let e = h.tension(1, 4).unwrap_err().to_string();
+    assert!(e.contains("cable 1 has 4 segments"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

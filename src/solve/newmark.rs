@@ -480,6 +480,16 @@ impl<'m> Newmark<'m> {
             }
         }
         nm.asm.update(&mut state, &dx);
+        for (i, l) in opts.loads.iter().enumerate() {
+            if let NodeDofs::Own(eq) = nm.asm.dofs.nodes[l.node] {
+                if eq[l.dof] == NONE {
+                    return Err(Error::input(format!(
+                        "transient: loads[{i}] at node {} {}: that direction is fixed or not a DOF of the node, so the load would act on nothing",
+                        l.node, DOF_NAMES[l.dof]
+                    )));
+                }
+            }
+        }
         // Constant matrices at the start state.
         nm.asm.mass(model, &state, &mut nm.mass);
         nm.asm.damping(model, &state, &mut nm.damp);
@@ -781,7 +791,12 @@ impl<'m> Newmark<'m> {
         let mut h = dt;
         let mut level = 0;
         while t_end - ts.time > 1e-9 * dt {
-            h = h.min(t_end - ts.time);
+            // The remainder differs from h by round-off on a regular step: keep h then, so
+            // that the factorisation (which depends on h) stays valid.
+            let rest = t_end - ts.time;
+            if rest < h * (1.0 - 1e-9) {
+                h = rest;
+            }
             match self.try_step(ts, h) {
                 Ok(()) => {
                     self.commit(ts, h);
