@@ -695,13 +695,15 @@ impl<'m> Newmark<'m> {
         Ok(())
     }
 
-    /// Newton iterations for one (sub-)step of size `h` from the committed state.
+    /// Newton iterations for one (sub-)step of size `h` from the committed state, ending at
+    /// time `t1`.
     fn try_step(
         &mut self,
         ts: &mut TransientState,
         h: f64,
+        t1: f64,
     ) -> std::result::Result<(), StepFailure> {
-        self.load_at(ts.time + h);
+        self.load_at(t1);
         self.delta.fill(0.0);
         let opts = &self.opts;
         let (tol_f, tol_d, max_iter, newton) =
@@ -765,7 +767,7 @@ impl<'m> Newmark<'m> {
     }
 
     /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
-    fn commit(&mut self, ts: &mut TransientState, h: f64) {
+    fn commit(&mut self, ts: &mut TransientState, t1: f64) {
         commit_cables(self.model, &mut ts.state);
         self.committed.clone_from(&ts.state);
         self.vel0.copy_from_slice(&ts.vel);
@@ -775,7 +777,7 @@ impl<'m> Newmark<'m> {
         for q in 0..self.hist.len() {
             self.hist[q] = self.work[q] - self.g[q];
         }
-        ts.time += h;
+        ts.time = t1;
     }
 
     fn revert(&self, ts: &mut TransientState) {
@@ -797,9 +799,16 @@ impl<'m> Newmark<'m> {
             if rest < h * (1.0 - 1e-9) {
                 h = rest;
             }
-            match self.try_step(ts, h) {
+            // The sub-step that ends the step ends exactly at t_end (load tables are read
+            // there, not at a time off by round-off).
+            let t1 = if rest <= h * (1.0 + 1e-9) {
+                t_end
+            } else {
+                ts.time + h
+            };
+            match self.try_step(ts, h, t1) {
                 Ok(()) => {
-                    self.commit(ts, h);
+                    self.commit(ts, t1);
                     self.stats.substeps += 1;
                 }
                 Err(StepFailure::Fatal(e)) => {
@@ -813,7 +822,7 @@ impl<'m> Newmark<'m> {
                         return Err(Error::NoConvergence(format!(
                             "transient: step {} (t = {:.6} s) did not converge after {} halvings of the time step (down to {h:.3e} s): relative residual {rel:.3e}, worst DOF node {node} {dof}",
                             ts.step + 1,
-                            ts.time + h,
+                            t1,
                             self.opts.max_cuts
                         )));
                     }
