@@ -769,7 +769,7 @@ impl<'m> Newmark<'m> {
     /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
     fn commit(&mut self, ts: &mut TransientState, t1: f64) {
         commit_cables(self.model, &mut ts.state);
-        self.committed.clone_from(&ts.state);
+        copy_state(&mut self.committed, &ts.state);
         self.vel0.copy_from_slice(&ts.vel);
         self.acc0.copy_from_slice(&ts.acc);
         // g is that of the converged iterate (the last residual evaluated).
@@ -781,7 +781,7 @@ impl<'m> Newmark<'m> {
     }
 
     fn revert(&self, ts: &mut TransientState) {
-        ts.state.clone_from(&self.committed);
+        copy_state(&mut ts.state, &self.committed);
         ts.vel.copy_from_slice(&self.vel0);
         ts.acc.copy_from_slice(&self.acc0);
     }
@@ -837,6 +837,14 @@ impl<'m> Newmark<'m> {
         self.stats.steps += 1;
         Ok(())
     }
+}
+
+/// Copy `src` into `dst` reusing its storage (the derived `clone_from` of [`State`]
+/// would allocate a fresh copy).
+fn copy_state(dst: &mut State, src: &State) {
+    dst.u.clone_from(&src.u);
+    dst.rot.clone_from(&src.rot);
+    dst.cable.clone_from(&src.cable);
 }
 
 fn norm2(x: &[f64]) -> f64 {
