@@ -499,10 +499,13 @@ impl Progress {
         let el = now.duration_since(self.start).as_secs_f64().max(1e-9);
         let rate = step as f64 / el;
         let eta = (self.total.saturating_sub(step)) as f64 / rate.max(1e-9);
+        let eta = eta.round() as u64;
         eprint!(
-            "\rtransient: t = {time:.3} / {:.3} s  {rate:.0} steps/s  finish in {:.0} s   ",
+            "\rtransient: t = {time:.3} / {:.3} s  {rate:.0} steps/s  finish in {}:{:02}:{:02}   ",
             self.total as f64 * self.dt,
-            eta
+            eta / 3600,
+            eta / 60 % 60,
+            eta % 60
         );
         self.drawn = true;
     }
