@@ -79,7 +79,7 @@ pub struct RunStats {
     pub substeps: usize,
     /// Step halvings made.
     pub cuts: usize,
-    /// Newton iterations (linear solves) of the converged sub-steps.
+    /// Newton iterations (linear solves), those of failed attempts included.
     pub iterations: usize,
     /// Numeric factorisations.
     pub factorizations: usize,

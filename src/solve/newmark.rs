@@ -711,7 +711,8 @@ impl<'m> Newmark<'m> {
         let mut dx_ok = false;
         let mut first = f64::NAN;
         let mut prev = f64::INFINITY;
-        for k in 0..=max_iter {
+        let mut k = 0;
+        loop {
             crate::interrupt::check().map_err(StepFailure::Fatal)?;
             let (rn, scale) = self.residual(ts, h, false);
             let rel = rn / scale;
@@ -720,7 +721,6 @@ impl<'m> Newmark<'m> {
             }
             if rel <= tol_f && dx_ok {
                 self.f_ref = scale;
-                self.stats.iterations += k;
                 return Ok(());
             }
             if k == max_iter {
@@ -745,6 +745,7 @@ impl<'m> Newmark<'m> {
             prev = rel;
             self.work.copy_from_slice(&self.r);
             self.factor.solve_in_place(&mut self.work);
+            self.stats.iterations += 1;
             let (mut du, mut dth) = (0.0f64, 0.0f64);
             for (q, &(_, d)) in self.asm.dofs.eq_dof.iter().enumerate() {
                 let x = self.work[q].abs();
@@ -762,8 +763,8 @@ impl<'m> Newmark<'m> {
                 *d += x;
             }
             dx_ok = du <= tol_d * self.l_ref && dth <= tol_d;
+            k += 1;
         }
-        Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()))
     }
 
     /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
