@@ -750,3 +750,60 @@ fn history_reads_back_records_and_envelopes() {
     assert!(e.contains("cable 1 has 4 segments"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Requirement: a step that fails to converge is retried as sub-steps and the run goes
+/// on: a cantilever hit by a sudden large tip load (large rotations) with few Newton
+/// iterations allowed needs cuts, and still reaches the end in equilibrium.
+#[test]
+fn failed_steps_are_sub_stepped() {
+    let mut md = Model::new();
+    let mat = md
+        .add_material(Material {
+            e: 2.1e11,
+            nu: 0.3,
+            rho: 7850.0,
+        })
+        .unwrap();
+    let sec = md
+        .add_section(Section {
+            a: 0.01,
+            iy: 1e-5,
+            iz: 2e-5,
+            j: 1e-5,
+            ip: 3e-5,
+            extra_mass: 0.0,
+        })
+        .unwrap();
+    let nodes: Vec<usize> = (0..=10)
+        .map(|i| md.add_node([0.5 * i as f64, 0.0, 0.0]).unwrap())
+        .collect();
+    for w in nodes.windows(2) {
+        md.add_beam(w[0], w[1], mat, sec, None).unwrap();
+    }
+    md.fix(nodes[0], "all").unwrap();
+    let tip = nodes[10];
+    let mut opts = quiet(0.02, 0.4);
+    opts.tol_force = 1e-8;
+    opts.max_iter = 4;
+    opts.newton = stayrail::solve::newmark::NewtonMode::Full;
+    opts.loads = vec![TimeLoad {
+        node: tip,
+        dof: 2,
+        times: vec![0.0, 10.0],
+        values: vec![-2e5, -2e5],
+    }];
+    let st = State::undeformed(&md);
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &opts).unwrap();
+    for _ in 0..opts.steps() {
+        nm.step(&mut ts).unwrap();
+    }
+    let s = nm.stats;
+    eprintln!(
+        "sub-stepping: {} steps, {} sub-steps, {} cuts, {} iterations, tip uz {:.3} m",
+        s.steps, s.substeps, s.cuts, s.iterations, ts.state.u[tip][2]
+    );
+    assert!(s.cuts > 0 && s.substeps > s.steps);
+    assert_eq!(s.steps, 20);
+    assert!((ts.time - 0.4).abs() < 1e-12);
+    assert!(ts.state.u[tip][2] < -0.5, "large deflection expected");
+}

@@ -26,9 +26,10 @@
 //! `K_eff` is kept — across iterations and across steps — while the residual falls by at
 //! least `refactor_ratio` per iteration, and rebuilt at the current state when it does not
 //! (or when the step size changes). A step that does not converge is reverted to the last
-//! committed state and retried as two half steps, down to `max_cuts` halvings; then the run
-//! stops with [`Error::NoConvergence`] naming the time, the step, the residual and the worst
-//! node and direction.
+//! committed state and retried with half the step, down to `max_cuts` halvings (the
+//! sub-step doubles again after four successes, up to `dt`); then the run stops with
+//! [`Error::NoConvergence`] naming the time, the step, the residual and the worst node and
+//! direction.
 //!
 //! # Rotations
 //!
@@ -793,6 +794,7 @@ impl<'m> Newmark<'m> {
         let t_end = self.t0 + (ts.step + 1) as f64 * dt;
         let mut h = dt;
         let mut level = 0;
+        let mut successes = 0;
         while t_end - ts.time > 1e-9 * dt {
             // The remainder differs from h by round-off on a regular step: keep h then, so
             // that the factorisation (which depends on h) stays valid.
@@ -811,6 +813,13 @@ impl<'m> Newmark<'m> {
                 Ok(()) => {
                     self.commit(ts, t1);
                     self.stats.substeps += 1;
+                    // Grow the sub-step back after four successes in a row.
+                    successes += 1;
+                    if level > 0 && successes == 4 {
+                        level -= 1;
+                        h *= 2.0;
+                        successes = 0;
+                    }
                 }
                 Err(StepFailure::Fatal(e)) => {
                     self.revert(ts);
@@ -829,6 +838,7 @@ impl<'m> Newmark<'m> {
                     }
                     level += 1;
                     h /= 2.0;
+                    successes = 0;
                     self.stats.cuts += 1;
                 }
             }
