@@ -807,3 +807,59 @@ fn failed_steps_are_sub_stepped() {
     assert!((ts.time - 0.4).abs() < 1e-12);
     assert!(ts.state.u[tip][2] < -0.5, "large deflection expected");
 }
+
+/// Requirement: an axle between two nodes is applied through the beam's shape functions:
+/// its equivalent nodal forces and moments give the exact nodal deflections of a simply
+/// supported beam under a point load at x = a, v(x) = P·b·x·(L² − b² − x²)/(6·L·EI) for
+/// x ≤ a (b = L − a), which sharing the load linearly between the two nodes would not.
+#[test]
+fn axle_between_nodes_loads_through_shape_functions() {
+    let (n, l, ei, p) = (8, 10.0, 1.05e10, 1.0e5);
+    let (mut md, nodes) = ss_beam(n, l, ei, 100.0);
+    let a = 3.3;
+    let mp = stayrail::solve::moving::MovingPath::new(
+        &md,
+        &MovingLoad {
+            axles: AxleLoads::new(vec![p], vec![0.0]).unwrap(),
+            path: nodes.clone(),
+            speed: 0.0,
+            start: a,
+        },
+    )
+    .unwrap();
+    let mut f = vec![[0.0; 6]; md.nodes.len()];
+    mp.add_forces(0.0, &mut f);
+    for (i, fi) in f.iter().enumerate() {
+        md.add_load(i, *fi).unwrap();
+    }
+    let mut st = State::undeformed(&md);
+    StaticSolver::new(&md)
+        .unwrap()
+        .solve(
+            &mut st,
+            &StaticsOptions {
+                tol_force: 1e-8,
+                ..StaticsOptions::default()
+            },
+        )
+        .unwrap();
+    let b = l - a;
+    let exact = |x: f64| {
+        if x <= a {
+            p * b * x * (l * l - b * b - x * x) / (6.0 * l * ei)
+        } else {
+            let y = l - x;
+            p * a * y * (l * l - a * a - y * y) / (6.0 * l * ei)
+        }
+    };
+    let vmax = exact(a);
+    for (i, &node) in nodes.iter().enumerate() {
+        let x = l * i as f64 / n as f64;
+        let v = -st.u[node][2];
+        assert!(
+            (v - exact(x)).abs() <= 1e-6 * vmax,
+            "x = {x}: {v:e} vs {:e}",
+            exact(x)
+        );
+    }
+}

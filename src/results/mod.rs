@@ -49,6 +49,18 @@ pub enum Quantity {
 }
 
 impl Quantity {
+    /// The quantity named `disp`, `vel` or `acc`.
+    pub fn from_name(name: &str) -> Result<Self> {
+        match name {
+            "disp" => Ok(Quantity::Disp),
+            "vel" => Ok(Quantity::Vel),
+            "acc" => Ok(Quantity::Acc),
+            other => Err(Error::input(format!(
+                "unknown quantity '{other}'; accepted: disp, vel, acc"
+            ))),
+        }
+    }
+
     /// Column-name word.
     pub fn name(self) -> &'static str {
         match self {
