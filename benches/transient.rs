@@ -16,6 +16,7 @@
 use serde_json::json;
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{ElementDef, Material, Model, Section};
+use stayrail::results::{RecordSpec, Recorder};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{Damping, Newmark, TransientOptions};
 use stayrail::solve::statics::{external_load, model_size, StaticSolver, StaticsOptions};
@@ -236,12 +237,23 @@ fn main() {
             ..TransientOptions::default()
         };
         let (mut nm, mut ts) = Newmark::new(&b.model, &st, &opts).unwrap();
+        // Record five deck nodes and two stays per step, as a run would (envelopes of every
+        // node included).
+        let nd = b.deck.len() - 1;
+        let spec = RecordSpec {
+            nodes: (1..=5).map(|k| b.deck[k * nd / 6]).collect(),
+            cables: vec![0, 16],
+            file: out.join(format!("bridge-{level}.csv")),
+        };
+        let mut rec = Recorder::new(&b.model, &spec).unwrap();
         let t = Instant::now();
         for _ in 0..steps {
             nm.step(&mut ts).unwrap();
+            rec.record(&nm.asm, &ts).unwrap();
         }
         let ms = 1e3 * t.elapsed().as_secs_f64() / steps as f64;
         let s = nm.stats;
+        rec.finish(s, ts.clone()).unwrap();
         let json = out.join(format!("bridge-{level}.json"));
         export(
             &b,

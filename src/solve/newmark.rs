@@ -50,6 +50,16 @@
 //! follow from a ratio ζ at two frequencies: `a0 = 2ζω₁ω₂/(ω₁+ω₂)`, `a1 = 2ζ/(ω₁+ω₂)`.
 //! The mass matrix is assembled once, at the start state.
 
+//!
+//! # From a script
+//!
+//! `m.transient(#{ dt, duration, beta, gamma, alpha, damping, moving, loads, initial,
+//! record })` maps onto [`TransientOptions`] (`damping: #{zeta, f1, f2}` →
+//! [`Damping::Ratio`], `#{a0, a1}` → [`Damping::Rayleigh`]; `moving` →
+//! [`MovingLoad`]; `loads` → [`TimeLoad`]s; `initial` → [`Initial`]) and
+//! [`crate::results::RecordSpec`]; [`transient`] runs it and returns the
+//! [`crate::results::History`] that the history methods read.
+
 use super::assembly::{Assembler, NodeVec};
 use super::dofs::{NodeDofs, NONE};
 use super::linear::{Factor, FactorError};
