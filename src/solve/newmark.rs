@@ -238,7 +238,7 @@ pub enum NewtonMode {
 pub struct TransientOptions {
     /// Time step (s).
     pub dt: f64,
-    /// Duration (s); the run makes `round(duration/dt)` steps.
+    /// Duration (s); the run makes ⌈duration/dt⌉ steps of `dt`.
     pub duration: f64,
     /// Newmark β.
     pub beta: f64,
