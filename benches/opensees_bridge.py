@@ -12,6 +12,10 @@ step into Path time series, so the domain does not change during the run).
 Only the time of ops.analyze(1, dt) is measured. Prints `ms_per_step X`.
 
     python3 benches/opensees_bridge.py target/bench-transient/bridge-1.json
+    python3 benches/opensees_bridge.py target/bench-transient/bridge-1.json --no-rayleigh
+
+`--no-rayleigh` leaves the Rayleigh damping out (a sensitivity check: OpenSees spends much
+of its step forming the initial-stiffness damping of the corotational beams).
 """
 
 import bisect
@@ -38,7 +42,7 @@ def hermite_loads(seg, xi, p):
     return [(seg["nodes"][0], glob(f1) + glob(m1)), (seg["nodes"][1], glob(f2) + glob(m2))]
 
 
-def main(path):
+def main(path, no_rayleigh=False):
     d = json.load(open(path))
     ops.wipe()
     ops.model("basic", "-ndm", 3, "-ndf", 6)
@@ -90,7 +94,8 @@ def main(path):
     # Transient.
     ops.wipeAnalysis()
     a0, a1 = d["rayleigh"]
-    ops.rayleigh(a0, 0.0, a1, 0.0)
+    if not no_rayleigh:
+        ops.rayleigh(a0, 0.0, a1, 0.0)
     ops.system("SparseSYM")
     ops.numberer("RCM")
     ops.constraints("Plain")
@@ -154,4 +159,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], "--no-rayleigh" in sys.argv[2:])
