@@ -381,7 +381,8 @@ impl Assembler {
                     continue;
                 }
                 c.fill(0.0);
-                c.fixed_view_mut::<6, 6>(0, 0).copy_from(&spring::matrix(cs));
+                c.fixed_view_mut::<6, 6>(0, 0)
+                    .copy_from(&spring::matrix(cs));
                 self.scatter(&self.elems[id], state, &c, values);
             }
         }
