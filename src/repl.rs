@@ -667,8 +667,8 @@ mod tests {
         assert!(complete_word(&names, "let a = ", 8).1.is_empty());
         // The cursor may be inside the line.
         assert_eq!(
-            complete_word(&names, "pl(1)", 2),
-            (0, vec!["plot".to_string()])
+            complete_word(&names, "km(1)", 2),
+            (0, vec!["kmh".to_string()])
         );
     }
 

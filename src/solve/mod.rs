@@ -1,5 +1,7 @@
 //! What is *done* to a model: DOF numbering, sparse assembly, linear solution, nonlinear
-//! statics, the initial-shape method and modal analysis. Algorithms borrow a [`crate::model::Model`] and a
+//! statics, the initial-shape method, modal analysis, and the nonlinear transient analysis
+//! (Newmark-β / HHT-α with moving axle loads). Algorithms borrow a [`crate::model::Model`]
+//! and a
 //! [`State`]; matrices and factorisations live in their own workspaces.
 
 pub mod assembly;
@@ -7,6 +9,8 @@ pub mod dofs;
 pub mod eigen;
 pub mod linear;
 pub mod modal;
+pub mod moving;
+pub mod newmark;
 pub mod shape;
 pub mod state;
 pub mod statics;
