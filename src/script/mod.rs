@@ -11,6 +11,7 @@ pub mod opts;
 pub mod plot_api;
 pub mod run;
 pub mod track_api;
+pub mod transient_api;
 
 use crate::Error;
 use rhai::{Dynamic, Engine, EvalAltResult, FuncRegistration, Position};
@@ -182,6 +183,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 fn register_all(api: &mut Api) {
     model_api::register(api);
     modal_api::register(api);
+    transient_api::register(api);
     track_api::register(api);
     plot_api::register(api);
 }

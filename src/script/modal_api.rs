@@ -341,8 +341,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "save_csv",
         doc(
-            "md.save_csv(file) -> path",
-            "Write every mode's number, frequency, period, kind, cable fraction and participation ratios to a CSV file in the output folder.",
+            "md.save_csv(file) -> path  (also h.save_csv(file) for a History)",
+            "Write every mode's number, frequency, period, kind, cable fraction and participation ratios to a CSV file in the output folder. On a transient History: the recorded histories (time, node motions, cable tensions).",
             example!("print(md.save_csv(\"modes.csv\"));"),
         ),
     )

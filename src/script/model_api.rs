@@ -460,8 +460,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "disp",
         doc(
-            "st.disp(node) -> [ux, uy, uz, rx, ry, rz]  (also m.disp(node))",
-            "Displacement of a node in a static solution (m; rotations as a rotation vector, rad). On a model, the current reference state.",
+            "st.disp(node) -> [ux, uy, uz, rx, ry, rz]  (also m.disp(node); h.disp(node, dir) -> history)",
+            "Displacement of a node in a static solution (m; rotations as a rotation vector, rad). On a model, the current reference state. On a transient History, h.disp(node, \"uz\") is the displacement history of a recorded node.",
             "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(0, 0, 1);\nm.fix(a, \"all\");\nm.spring(a, b, #{ kx: 1e6, ky: 1e6, kz: 1e6 });\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics();\nprint(st.disp(b));\nprint(m.disp(b));",
         ),
     )
@@ -518,8 +518,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "tension",
         doc(
-            "m.tension(cable) -> [N per segment]",
-            "Axial force of each segment of a stay in the current state (N, tension positive), from its first anchor to its last.",
+            "m.tension(cable) -> [N per segment]  (h.tension(cable, segment) -> history)",
+            "Axial force of each segment of a stay in the current state (N, tension positive), from its first anchor to its last. On a transient History, h.tension(cable, segment) is the tension history of one segment of a recorded cable.",
             "let m = model();\nlet a = m.node(0, 0, 30);\nlet b = m.node(40, 0, 0);\nm.fix(a, \"all\");\nm.fix(b, \"all\");\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.005, tension: 1e6, segments: 8 });\nm.gravity(9.81);\nm.statics();\nprint(m.tension(c));",
         ),
     )

@@ -1,0 +1,471 @@
+//! Script names of transient analysis: `axle_loads`, `m.transient`, the history handle
+//! (`h.time`, `h.disp`, `h.vel`, `h.acc`, `h.tension`, `h.peak`, `h.envelope`,
+//! `h.save_csv`, `h.stats`) and `plot_history`.
+
+use super::model_api::{ModelRef, Session};
+use super::opts::{index, indices, nums, to_array, Opts};
+use super::{doc, Api, OrRhai, Rr, ScriptEnv};
+use crate::output;
+use crate::plot::{line_chart, Chart, Series};
+use crate::results::{dof_index, History, Quantity, RecordSpec};
+use crate::solve::moving::{AxleLoads, MovingLoad};
+use crate::solve::newmark::{
+    transient, Damping, Initial, NewtonMode, NodeValue, TimeLoad, TransientOptions,
+};
+use crate::{Error, Result};
+use rhai::{Array, Dynamic, Map};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+/// The script handle of a transient run's history.
+#[derive(Debug, Clone)]
+pub struct HistoryRef(pub Arc<History>);
+
+/// Runs made so far in this process: default history files are numbered so that two runs
+/// of one script never share a file.
+static RUNS: AtomicUsize = AtomicUsize::new(0);
+
+const TRANSIENT_KEYS: &[&str] = &[
+    "dt",
+    "duration",
+    "beta",
+    "gamma",
+    "alpha",
+    "damping",
+    "moving",
+    "loads",
+    "initial",
+    "record",
+    "newton",
+    "tol_force",
+    "tol_disp",
+    "max_iter",
+    "max_cuts",
+    "file",
+];
+
+fn damping(o: &Opts) -> Result<Damping> {
+    let Some(m) = o.map_opt("damping")? else {
+        return Ok(Damping::None);
+    };
+    let d = Opts::new(&m, "transient: damping", &["zeta", "f1", "f2", "a0", "a1"])?;
+    if d.has("zeta") || d.has("f1") || d.has("f2") {
+        if d.has("a0") || d.has("a1") {
+            return Err(Error::input(
+                "transient: damping: give either #{ zeta, f1, f2 } or #{ a0, a1 }, not both",
+            ));
+        }
+        return Ok(Damping::Ratio {
+            zeta: d.req_num("zeta")?,
+            f1: d.req_num("f1")?,
+            f2: d.req_num("f2")?,
+        });
+    }
+    Ok(Damping::Rayleigh {
+        a0: d.num_or("a0", 0.0)?,
+        a1: d.num_or("a1", 0.0)?,
+    })
+}
+
+fn moving(o: &Opts) -> Result<Option<MovingLoad>> {
+    let Some(m) = o.map_opt("moving")? else {
+        return Ok(None);
+    };
+    let mo = Opts::new(
+        &m,
+        "transient: moving",
+        &["loads", "path", "speed", "start"],
+    )?;
+    let axles = mo
+        .req("loads")?
+        .clone()
+        .try_cast::<AxleLoads>()
+        .ok_or_else(|| {
+            Error::input(
+                "transient: moving: 'loads' must be made by axle_loads(#{ loads, offsets })",
+            )
+        })?;
+    Ok(Some(MovingLoad {
+        axles,
+        path: indices(mo.req("path")?, "transient: moving: 'path'")?,
+        speed: mo.req_num("speed")?,
+        start: mo.num_or("start", 0.0)?,
+    }))
+}
+
+fn time_loads(o: &Opts) -> Result<Vec<TimeLoad>> {
+    let Some(v) = o.get("loads") else {
+        return Ok(Vec::new());
+    };
+    let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
+        Error::input("transient: 'loads' must be an array of #{ node, dof, times, values }")
+    })?;
+    arr.iter()
+        .enumerate()
+        .map(|(i, l)| {
+            let ctx = format!("transient: loads[{i}]");
+            let m = l.clone().try_cast::<Map>().ok_or_else(|| {
+                Error::input(format!(
+                    "{ctx} must be a map #{{ node, dof, times, values }}"
+                ))
+            })?;
+            let lo = Opts::new(&m, &ctx, &["node", "dof", "times", "values"])?;
+            Ok(TimeLoad {
+                node: index(lo.req("node")?, &format!("{ctx}: 'node'"))?,
+                dof: dof_index(&lo.req_str("dof")?)?,
+                times: nums(lo.req("times")?, &format!("{ctx}: 'times'"))?,
+                values: nums(lo.req("values")?, &format!("{ctx}: 'values'"))?,
+            })
+        })
+        .collect()
+}
+
+fn node_values(v: &Dynamic, ctx: &str) -> Result<Vec<NodeValue>> {
+    let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
+        Error::input(format!("{ctx} must be an array of #{{ node, dof, value }}"))
+    })?;
+    arr.iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let c = format!("{ctx}[{i}]");
+            let m = x.clone().try_cast::<Map>().ok_or_else(|| {
+                Error::input(format!("{c} must be a map #{{ node, dof, value }}"))
+            })?;
+            let o = Opts::new(&m, &c, &["node", "dof", "value"])?;
+            Ok(NodeValue {
+                node: index(o.req("node")?, &format!("{c}: 'node'"))?,
+                dof: dof_index(&o.req_str("dof")?)?,
+                value: o.req_num("value")?,
+            })
+        })
+        .collect()
+}
+
+fn initial(o: &Opts) -> Result<Initial> {
+    let Some(m) = o.map_opt("initial")? else {
+        return Ok(Initial::default());
+    };
+    let io = Opts::new(&m, "transient: initial", &["disp", "vel"])?;
+    Ok(Initial {
+        disp: match io.get("disp") {
+            Some(v) => node_values(v, "transient: initial: disp")?,
+            None => Vec::new(),
+        },
+        vel: match io.get("vel") {
+            Some(v) => node_values(v, "transient: initial: vel")?,
+            None => Vec::new(),
+        },
+    })
+}
+
+fn options(map: &Map, env: &ScriptEnv) -> Result<(TransientOptions, RecordSpec)> {
+    let o = Opts::new(map, "transient", TRANSIENT_KEYS)?;
+    let d = TransientOptions::default();
+    let alpha = o.num_or("alpha", 0.0)?;
+    let mut opts = TransientOptions {
+        dt: o.req_num("dt")?,
+        duration: o.req_num("duration")?,
+        damping: damping(&o)?,
+        moving: moving(&o)?,
+        loads: time_loads(&o)?,
+        initial: initial(&o)?,
+        tol_force: o.num_or("tol_force", d.tol_force)?,
+        tol_disp: o.num_or("tol_disp", d.tol_disp)?,
+        max_iter: o.int_or("max_iter", d.max_iter)?,
+        max_cuts: o.int_or("max_cuts", d.max_cuts)?,
+        newton: match o.str_opt("newton")?.as_deref() {
+            None | Some("modified") => d.newton,
+            Some("full") => NewtonMode::Full,
+            Some(other) => {
+                return Err(Error::input(format!(
+                    "transient: 'newton' must be \"modified\" or \"full\", got \"{other}\""
+                )))
+            }
+        },
+        progress: true,
+        ..d
+    };
+    if alpha != 0.0 {
+        if o.has("beta") || o.has("gamma") {
+            return Err(Error::input(
+                "transient: give 'alpha' (HHT, which sets beta and gamma) or 'beta' and 'gamma', not both",
+            ));
+        }
+        opts = opts.with_hht(alpha);
+    } else {
+        opts.beta = o.num_or("beta", d.beta)?;
+        opts.gamma = o.num_or("gamma", d.gamma)?;
+    }
+    let (nodes, cables) = match o.map_opt("record")? {
+        Some(r) => {
+            let ro = Opts::new(&r, "transient: record", &["nodes", "cables"])?;
+            (
+                ro.indices_opt("nodes")?.unwrap_or_default(),
+                ro.indices_opt("cables")?.unwrap_or_default(),
+            )
+        }
+        None => (Vec::new(), Vec::new()),
+    };
+    let file = match o.str_opt("file")? {
+        Some(f) => f,
+        None => format!("transient_{}.csv", RUNS.fetch_add(1, Ordering::SeqCst) + 1),
+    };
+    let file = output::resolve(&env.out_dir, &file)?;
+    Ok((
+        opts,
+        RecordSpec {
+            nodes,
+            cables,
+            file,
+        },
+    ))
+}
+
+fn run(m: &ModelRef, map: &Map, env: &ScriptEnv) -> Result<HistoryRef> {
+    let (opts, spec) = options(map, env)?;
+    let mut s = m.write();
+    let Session { model, state } = &mut *s;
+    state.extend_to(model);
+    Ok(HistoryRef(Arc::new(transient(model, state, &opts, &spec)?)))
+}
+
+fn stats_map(h: &History) -> Map {
+    let s = h.stats();
+    let mut out = Map::new();
+    for (k, v) in [
+        ("steps", s.steps),
+        ("substeps", s.substeps),
+        ("cuts", s.cuts),
+        ("iterations", s.iterations),
+        ("factorizations", s.factorizations),
+        ("dofs", s.dofs),
+    ] {
+        out.insert(k.into(), Dynamic::from_int(v as i64));
+    }
+    out.insert("wall_time".into(), Dynamic::from_float(s.wall_time));
+    out
+}
+
+/// An example: a simply supported beam crossed by two axles, recording midspan.
+macro_rules! example {
+    ($tail:literal) => {
+        concat!(
+            "let m = model();\nlet steel = material(#{ e: 2.1e11, rho: 7850 });\n",
+            "let s = section(#{ a: 0.05, iy: 0.01, iz: 0.02, j: 0.01 });\nlet n = [];\n",
+            "for i in 0..=8 { n.push(m.node(i * 2.5, 0, 0)); }\n",
+            "for i in 0..8 { m.beam(n[i], n[i + 1], steel, s); }\n",
+            "m.fix(n[0], \"x y z rx\");\nm.fix(n[8], \"y z\");\n",
+            "let tl = axle_loads(#{ loads: [1e5, 1e5], offsets: [0, 2.5] });\n",
+            "let h = m.transient(#{ dt: 0.005, duration: 1.0, moving: #{ loads: tl, path: n, speed: 30 },\n",
+            "                       damping: #{ zeta: 0.02, f1: 5.0, f2: 20.0 }, record: #{ nodes: [n[4]] } });\n",
+            $tail
+        )
+    };
+}
+
+/// Register the transient functions.
+pub fn register(api: &mut Api) {
+    api.engine.register_type_with_name::<AxleLoads>("AxleLoads");
+    api.engine.register_type_with_name::<HistoryRef>("History");
+    api.engine.register_fn("to_string", |h: &mut HistoryRef| {
+        let s = h.0.stats();
+        format!(
+            "History({} steps, {} iterations, {} factorizations, {:.2} s wall)",
+            s.steps, s.iterations, s.factorizations, s.wall_time
+        )
+    });
+
+    api.reg(
+        "axle_loads",
+        doc(
+            "axle_loads(#{ loads, offsets }) -> AxleLoads",
+            "A set of vertical axle loads: loads (N, downwards positive) and offsets (m) of each axle behind the first (the first offset is 0, offsets increase).",
+            "let tl = axle_loads(#{ loads: [2.5e5, 2.5e5, 2.5e5, 2.5e5], offsets: [0, 1.83, 9.2, 11.03] });\nprint(tl);",
+        ),
+    )
+    .register_into_engine(api.engine, |o: Map| -> Rr<AxleLoads> {
+        let f = || -> Result<AxleLoads> {
+            let o = Opts::new(&o, "axle_loads", &["loads", "offsets"])?;
+            AxleLoads::new(
+                nums(o.req("loads")?, "axle_loads: 'loads'")?,
+                nums(o.req("offsets")?, "axle_loads: 'offsets'")?,
+            )
+        };
+        f().rhai()
+    });
+    api.engine.register_fn("to_string", |a: &mut AxleLoads| {
+        format!(
+            "AxleLoads({:.4e} N in total over {:.2} m)",
+            a.total(),
+            a.length()
+        )
+    });
+
+    let env = api.env.clone();
+    api.reg(
+        "transient",
+        doc(
+            "m.transient(#{ dt, duration, beta, gamma, alpha, damping, moving, loads, initial, record, newton, tol_force, tol_disp, max_iter, max_cuts, file }) -> History",
+            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables } streamed to a CSV file (file, default transient_N.csv in the output folder); envelopes cover every node. dt and duration in s are required.",
+            example!("print(h);\nprint(h.peak(n[4], \"uz\"));"),
+        ),
+    )
+    .register_into_engine(api.engine, move |m: &mut ModelRef, o: Map| -> Rr<HistoryRef> {
+        run(m, &o, &env).rhai()
+    });
+
+    api.reg(
+        "time",
+        doc(
+            "h.time() -> [s]",
+            "The recorded times (s).",
+            example!("print(h.time().len());"),
+        ),
+    )
+    .register_into_engine(api.engine, |h: &mut HistoryRef| -> Rr<Array> {
+        Ok(to_array(&h.0.time().rhai()?))
+    });
+
+    let series_fn = |name: &'static str, q: Quantity| {
+        move |h: &mut HistoryRef, node: Dynamic, dir: &str| -> Rr<Array> {
+            let node = index(&node, &format!("{name}: node id")).rhai()?;
+            let d = dof_index(dir).rhai()?;
+            Ok(to_array(&h.0.series(node, q, d).rhai()?))
+        }
+    };
+    // `h.disp` shares its entry with the static solution's `disp`.
+    api.reg("disp", super::Doc::Overload)
+        .register_into_engine(api.engine, series_fn("disp", Quantity::Disp));
+    api.reg(
+        "vel",
+        doc(
+            "h.vel(node, dir) -> [values]",
+            "Velocity history (m/s, rad/s) of a recorded node in a direction (ux uy uz rx ry rz). h.disp(node, dir) gives displacements, h.acc(node, dir) accelerations.",
+            example!("print(h.vel(n[4], \"uz\")[10]);"),
+        ),
+    )
+    .register_into_engine(api.engine, series_fn("vel", Quantity::Vel));
+    api.reg(
+        "acc",
+        doc(
+            "h.acc(node, dir) -> [values]",
+            "Acceleration history (m/s², rad/s²) of a recorded node in a direction.",
+            example!("print(h.acc(n[4], \"uz\")[10]);"),
+        ),
+    )
+    .register_into_engine(api.engine, series_fn("acc", Quantity::Acc));
+
+    api.reg("tension", super::Doc::Overload)
+        .register_into_engine(
+            api.engine,
+            |h: &mut HistoryRef, cable: Dynamic, seg: Dynamic| -> Rr<Array> {
+                let c = index(&cable, "tension: cable id").rhai()?;
+                let k = index(&seg, "tension: segment").rhai()?;
+                Ok(to_array(&h.0.tension(c, k).rhai()?))
+            },
+        );
+
+    api.reg(
+        "peak",
+        doc(
+            "h.peak(node, dir) -> value",
+            "Largest absolute displacement of any node in a direction over the run (from the envelopes, so every node, recorded or not).",
+            example!("print(h.peak(n[4], \"uz\"));"),
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |h: &mut HistoryRef, node: Dynamic, dir: &str| -> Rr<f64> {
+            let node = index(&node, "peak: node id").rhai()?;
+            let d = dof_index(dir).rhai()?;
+            h.0.peak(node, d).rhai()
+        },
+    );
+
+    api.reg(
+        "envelope",
+        doc(
+            "h.envelope(dir) -> #{ min: [per node], max: [per node] }",
+            "Minimum and maximum displacement of every node in a direction over the run.",
+            example!("let e = h.envelope(\"uz\");\nprint(e.min[n[4]]);"),
+        ),
+    )
+    .register_into_engine(api.engine, |h: &mut HistoryRef, dir: &str| -> Rr<Map> {
+        let d = dof_index(dir).rhai()?;
+        let (lo, hi) = h.0.envelope(d).rhai()?;
+        let mut out = Map::new();
+        out.insert("min".into(), Dynamic::from_array(to_array(&lo)));
+        out.insert("max".into(), Dynamic::from_array(to_array(&hi)));
+        Ok(out)
+    });
+
+    api.reg(
+        "stats",
+        doc(
+            "h.stats() -> #{ steps, substeps, cuts, iterations, factorizations, dofs, wall_time }",
+            "What the run did: time steps, sub-steps, step cuts, Newton iterations, numeric factorisations, equations and wall time (s).",
+            example!("print(h.stats());"),
+        ),
+    )
+    .register_into_engine(api.engine, |h: &mut HistoryRef| stats_map(&h.0));
+
+    let env = api.env.clone();
+    api.reg("save_csv", super::Doc::Overload)
+        .register_into_engine(
+            api.engine,
+            move |h: &mut HistoryRef, file: &str| -> Rr<String> {
+                let path = output::resolve(&env.out_dir, file).rhai()?;
+                h.0.save_csv(&path).rhai()?;
+                Ok(path.display().to_string())
+            },
+        );
+
+    let env = api.env.clone();
+    api.reg(
+        "plot_history",
+        doc(
+            "plot_history(h, #{ file, series: [[node, dir], ...], kind, title })",
+            "Plot recorded histories against time: each series is a [node, direction] pair; kind: \"disp\" (default), \"vel\" or \"acc\".",
+            example!("plot_history(h, #{ file: \"midspan.png\", series: [[n[4], \"uz\"]], kind: \"disp\" });"),
+        ),
+    )
+    .register_into_engine(api.engine, move |h: HistoryRef, o: Map| -> Rr<String> {
+        let f = || -> Result<String> {
+            let o = Opts::new(&o, "plot_history", &["file", "series", "kind", "title"])?;
+            let kind = o.str_opt("kind")?.unwrap_or_else(|| "disp".into());
+            let q = Quantity::from_name(&kind)?;
+            let unit = match q {
+                Quantity::Disp => "m",
+                Quantity::Vel => "m/s",
+                Quantity::Acc => "m/s²",
+            };
+            let t = h.0.time()?;
+            let list = o.req("series")?.clone().try_cast::<Array>().ok_or_else(|| {
+                Error::input("plot_history: 'series' must be an array of [node, dir] pairs")
+            })?;
+            let mut series = Vec::new();
+            for (i, p) in list.iter().enumerate() {
+                let pair = p.clone().try_cast::<Array>().filter(|a| a.len() == 2).ok_or_else(|| {
+                    Error::input(format!("plot_history: series[{i}] must be [node, dir]"))
+                })?;
+                let node = index(&pair[0], &format!("plot_history: series[{i}] node"))?;
+                let dir = pair[1].clone().into_string().map_err(|_| {
+                    Error::input(format!("plot_history: series[{i}] direction must be a string"))
+                })?;
+                let y = h.0.series(node, q, dof_index(&dir)?)?;
+                series.push(Series::line(format!("node {node} {dir}"), t.clone(), y));
+            }
+            let chart = Chart {
+                title: o.str_opt("title")?.unwrap_or_default(),
+                x_label: "time (s)".into(),
+                y_label: format!("{kind} ({unit})"),
+                series,
+                ..Chart::default()
+            };
+            let path = output::resolve(&env.out_dir, &o.req_str("file")?)?;
+            line_chart(&path, &chart)?;
+            Ok(path.display().to_string())
+        };
+        f().rhai()
+    });
+}
