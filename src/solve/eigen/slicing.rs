@@ -374,3 +374,70 @@ pub fn slice(
 fn sqrt_pos(x: f64) -> f64 {
     x.max(0.0).sqrt()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A diagonal pencil K = diag(k), M = diag(m) (upper CSC, diagonal only).
+    fn diagonal(k: &[f64], m: &[f64]) -> (Vec<usize>, Vec<usize>, Vec<f64>, Vec<f64>) {
+        let n = k.len();
+        ((0..=n).collect(), (0..n).collect(), k.to_vec(), m.to_vec())
+    }
+
+    /// Requirement: eigenvalues of multiplicity larger than the block size (12 copies,
+    /// block 4) and a massless DOF are all found over several windows, each proved by its
+    /// Sturm count; the vectors are M-orthonormal.
+    #[test]
+    fn multiple_eigenvalues_beyond_the_block_size_are_all_found() {
+        let n = 300;
+        // λ = k/m: 1..=n with λ = 50 repeated 12 times (replacing 50..61); DOF 7 massless.
+        let mut k: Vec<f64> = (1..=n).map(|i| i as f64).collect();
+        for v in k.iter_mut().take(61).skip(49) {
+            *v = 50.0;
+        }
+        let mut m = vec![1.0; n];
+        m[7] = 0.0;
+        let (cp, ri, kv, mv) = diagonal(&k, &m);
+        let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
+        let mut pencil = Pencil {
+            k: &kv,
+            m: &mv,
+            mass: &mass,
+            buf: vec![0.0; n],
+        };
+        let mut f1 = Factor::new(n, &cp, &ri);
+        let mut f2 = Factor::new(n, &cp, &ri);
+        let opts = SliceOptions {
+            lambda_lo: 0.0,
+            count_lo: 0,
+            lambda_hi: None,
+            count: 80,
+            block: 4,
+            window: 20,
+            tol: 1e-10,
+        };
+        let (e, r) = slice(&mut pencil, &mut f1, &mut f2, &opts).unwrap();
+        // The Sturm count sees 12 copies where the first run finds `block`: the window is
+        // completed by a restart (and the random directions that replace a lost rank).
+        assert!(r.windows >= 3 && r.restarts >= 1, "{r:?}");
+        // Expected: the finite eigenvalues ascending (DOF 7's λ = 8 is infinite).
+        let mut expect: Vec<f64> = (0..n).filter(|&i| i != 7).map(|i| k[i]).collect();
+        expect.sort_by(f64::total_cmp);
+        assert_eq!(e.lambda.len(), 80);
+        for (a, b) in e.lambda.iter().zip(&expect) {
+            assert!((a - b).abs() < 1e-8 * b, "{a} vs {b}");
+        }
+        for i in 0..80 {
+            for j in 0..80 {
+                let g = dot(&e.x[i * n..(i + 1) * n], &e.mx[j * n..(j + 1) * n]);
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((g - want).abs() < 1e-8, "({i}, {j}): {g}");
+            }
+        }
+    }
+
+    fn dot(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| x * y).sum()
+    }
+}
