@@ -685,3 +685,68 @@ fn export_and_rayleigh() {
     }
     assert!(modal::rayleigh(0.0, 2.0, 0.02).is_err());
 }
+
+/// Requirement: an unstable state (a cable segment in compression whose negative geometric
+/// stiffness beats the springs holding its end) is refused with a clear message.
+#[test]
+fn unstable_state_is_refused() {
+    let mut m = Model::new();
+    let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = m.add_node([10.0, 0.0, 0.0]).unwrap();
+    let g = m.add_node([10.0, 0.0, -1.0]).unwrap();
+    m.fix(a, "all").unwrap();
+    m.fix(g, "all").unwrap();
+    let spec = StaySpec {
+        e: EC,
+        area: AC,
+        rho: RHOC,
+        tension: 1e5,
+        segments: 1,
+        slack: false,
+    };
+    m.add_stay(a, b, spec).unwrap();
+    m.add_spring(b, g, [1e3, 1e3, 1e3], [0.0; 3]).unwrap();
+    m.add_mass(b, 100.0).unwrap();
+    let mut state = State::undeformed(&m);
+    // Stable with the tension; unstable once the segment is pushed to −1 MN
+    // (transverse stiffness 1e3 − 1e6/10 < 0).
+    assert!(modal::modes(&m, &state, &opts(2, Method::Dense)).is_ok());
+    state.cable[0].force = -1e6;
+    match modal::modes(&m, &state, &opts(2, Method::Dense)) {
+        Err(Error::Input(msg)) => {
+            println!("{msg}");
+            assert!(msg.contains("unstable"));
+        }
+        other => panic!("expected an unstable-state error, got {other:?}"),
+    }
+}
+
+/// Requirement: a rigid-link slave's shape follows its master, u_s = u_m + θ_m × r, and a
+/// mass on the slave enters the modes (the beam with a lumped mass on a rigid arm).
+#[test]
+fn rigid_slave_follows_its_master() {
+    let (mut model, _, _, _, _) = simply_supported_beam();
+    let arm = model.add_node([20.0, 3.0, 1.0]).unwrap();
+    model.add_rigid(20, arm).unwrap();
+    model.add_mass(arm, 500.0).unwrap();
+    let state = State::undeformed(&model);
+    let md = modal::modes(&model, &state, &opts(6, Method::Dense)).unwrap();
+    let r = [0.0, 3.0, 1.0];
+    for i in 0..md.count() {
+        let m = md.shape(i, 20).unwrap();
+        let s = md.shape(i, arm).unwrap();
+        let expect = [
+            m[0] + m[4] * r[2] - m[5] * r[1],
+            m[1] + m[5] * r[0] - m[3] * r[2],
+            m[2] + m[3] * r[1] - m[4] * r[0],
+        ];
+        for d in 0..3 {
+            assert!((s[d] - expect[d]).abs() < 1e-12, "mode {i} dir {d}");
+        }
+        assert_eq!(&s[3..], &m[3..]);
+    }
+    // The arm mass lowers the first vertical frequency below the bare beam's.
+    let (bare, _, _, _, _) = simply_supported_beam();
+    let b = modal::modes(&bare, &State::undeformed(&bare), &opts(1, Method::Dense)).unwrap();
+    assert!(md.freq(0).unwrap() < b.freq(0).unwrap());
+}
