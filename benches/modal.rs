@@ -2,8 +2,9 @@
 //! 20,000 DOFs about its self-weight state, then scipy's `eigsh` (ARPACK, shift-invert) on
 //! the exported matrices of the same model for comparison.
 //!
-//! Run: `cargo bench --bench modal` (optionally `-- COUNT SEGMENTS`). The scipy part needs
-//! `python3` with numpy and scipy; it is skipped with a notice otherwise.
+//! Run: `cargo bench --bench modal` (optionally `-- COUNT SEGMENTS BLOCK WINDOW TOL`). The scipy part needs
+//! `python3` with numpy and scipy; it is skipped with a notice otherwise, or on request
+//! with the environment variable `STAYRAIL_BENCH_NO_SCIPY=1`.
 //!
 //! The bridge: a 1200 m spine-beam deck (600 beams) with rigid outriggers, two towers of
 //! 200 m (80 beams each) at x = 300 and 900 m, and 128 stays in two inclined planes
@@ -109,6 +110,19 @@ fn main() -> stayrail::Result<()> {
         .collect();
     let count: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(1000);
     let segments: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(50);
+    let defaults = ModalOptions::default();
+    let block: usize = args
+        .get(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(defaults.block);
+    let window: usize = args
+        .get(3)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(defaults.window);
+    let tol: f64 = args
+        .get(4)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(defaults.tol);
     let model = bridge(segments)?;
     let mut state = State::undeformed(&model);
     let t0 = Instant::now();
@@ -138,7 +152,10 @@ fn main() -> stayrail::Result<()> {
         &state,
         &ModalOptions {
             count: Some(count),
-            ..Default::default()
+            block,
+            window,
+            tol,
+            ..defaults
         },
     )?;
     let wall = t1.elapsed().as_secs_f64();
@@ -182,6 +199,9 @@ fn main() -> stayrail::Result<()> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/modal-bench");
     modal::export_matrices(&model, &state, &dir)?;
     md.save_csv(&dir.join("stayrail_modes.csv"))?;
+    if std::env::var_os("STAYRAIL_BENCH_NO_SCIPY").is_some() {
+        return Ok(());
+    }
     let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/modal_scipy.py");
     let out = Command::new("python3")
         .arg(&script)

@@ -145,6 +145,8 @@ pub fn slice(
     let (mut lo, mut n_lo) = (opts.lambda_lo, opts.count_lo);
     let hi_bound = opts.lambda_hi.unwrap_or(f64::INFINITY);
     let mut prev = Deflation::default();
+    // Converged eigenpairs above the last cut: (λ, x, M x), kept for the next window.
+    let mut carry: (Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
     // Density estimate of the last window: (eigenvalues, width in ω).
     let mut density: Option<(usize, f64)> = None;
     let cap_for = |m: usize| (4 * m + 4 * b).max(24 * b).min(n / b * b);
@@ -173,10 +175,10 @@ pub fn slice(
             mass: pencil.mass,
             solves: 0,
         };
+        // Eigenpairs already converged above lo (carried from the last window) start locked.
+        let (mut locked, mut locked_x, mut locked_mx) = std::mem::take(&mut carry);
         let mut defl = prev.clone();
-        let mut locked: Vec<f64> = Vec::new();
-        let mut locked_x: Vec<f64> = Vec::new();
-        let mut locked_mx: Vec<f64> = Vec::new();
+        defl.extend(&locked_x, &locked_mx);
         let mut restarts = 0;
         lanczos.start(&mut op, &defl);
         let first_check = ((3 * want) / 2 + 2 * b).div_ceil(b) * b;
@@ -330,6 +332,24 @@ pub fn slice(
             .collect();
         let (mut rx, mut rmx) = (Vec::new(), Vec::new());
         lanczos.vectors(&set, &run_idx, &mut rx, &mut rmx);
+        // Converged pairs above hi need not be found again: carry them to the next window
+        // (its Sturm count checks them like the rest).
+        let above: Vec<(f64, usize)> = set
+            .pairs
+            .iter()
+            .filter(|r| r.residual <= opts.tol && r.lambda >= hi)
+            .map(|r| (r.lambda, r.index))
+            .collect();
+        let idx: Vec<usize> = above.iter().map(|a| a.1).collect();
+        lanczos.vectors(&set, &idx, &mut carry.1, &mut carry.2);
+        carry.0.extend(above.iter().map(|a| a.0));
+        for (i, &l) in locked.iter().enumerate() {
+            if l >= hi {
+                carry.0.push(l);
+                carry.1.extend_from_slice(&locked_x[i * n..(i + 1) * n]);
+                carry.2.extend_from_slice(&locked_mx[i * n..(i + 1) * n]);
+            }
+        }
         let mut window = Deflation::default();
         let mut next_run = 0;
         for a in &accepted {
@@ -418,9 +438,10 @@ mod tests {
             tol: 1e-10,
         };
         let (e, r) = slice(&mut pencil, &mut f1, &mut f2, &opts).unwrap();
-        // The Sturm count sees 12 copies where the first run finds `block`: the window is
-        // completed by a restart (and the random directions that replace a lost rank).
-        assert!(r.windows >= 3 && r.restarts >= 1, "{r:?}");
+        // A Krylov block holds at most `block` copies of a multiple eigenvalue: the Sturm
+        // count asks for 12, which come from the random directions that replace a lost
+        // rank (or from a restart).
+        assert!(r.windows >= 3, "{r:?}");
         // Expected: the finite eigenvalues ascending (DOF 7's λ = 8 is infinite).
         let mut expect: Vec<f64> = (0..n).filter(|&i| i != 7).map(|i| k[i]).collect();
         expect.sort_by(f64::total_cmp);
