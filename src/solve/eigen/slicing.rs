@@ -458,6 +458,46 @@ mod tests {
         }
     }
 
+    /// Requirement: single-vector Lanczos (block 1) holds one copy of a multiple eigenvalue
+    /// per run; a triple eigenvalue is still completed (by further runs kept M-orthogonal
+    /// to the copies found: a new window with its carried pairs, or a restart).
+    #[test]
+    fn single_vector_runs_complete_a_triple_eigenvalue() {
+        let n = 120;
+        let mut k: Vec<f64> = (1..=n).map(|i| i as f64).collect();
+        // λ = 3 three times, within the first (and only) window.
+        k[3] = 3.0;
+        k[4] = 3.0;
+        let m = vec![1.0; n];
+        let (cp, ri, kv, mv) = diagonal(&k, &m);
+        let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
+        let mut pencil = Pencil {
+            k: &kv,
+            m: &mv,
+            mass: &mass,
+            buf: vec![0.0; n],
+        };
+        let mut f1 = Factor::new(n, &cp, &ri);
+        let mut f2 = Factor::new(n, &cp, &ri);
+        let opts = SliceOptions {
+            lambda_lo: 0.0,
+            count_lo: 0,
+            lambda_hi: None,
+            count: 6,
+            block: 1,
+            window: 30,
+            tol: 1e-10,
+        };
+        let (e, r) = slice(&mut pencil, &mut f1, &mut f2, &opts).unwrap();
+        let mut expect = k.clone();
+        expect.sort_by(f64::total_cmp);
+        for (a, b) in e.lambda.iter().zip(&expect) {
+            assert!((a - b).abs() < 1e-8 * b, "{a} vs {b}");
+        }
+        assert!(e.lambda.len() >= 6);
+        assert!(r.windows + r.restarts >= 3, "{r:?}");
+    }
+
     fn dot(a: &[f64], b: &[f64]) -> f64 {
         a.iter().zip(b).map(|(x, y)| x * y).sum()
     }
