@@ -10,8 +10,12 @@
 //! 200 m (80 beams each) at x = 300 and 900 m, and 128 stays in two inclined planes
 //! (16 per tower side and plane), each of 50 segments (MECS).
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par};
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{Material, Model, Section};
+use stayrail::solve::assembly::Assembler;
+use stayrail::solve::eigen::SymCsc;
 use stayrail::solve::modal::{self, ModalOptions, ModeKind};
 use stayrail::solve::statics::{StaticSolver, StaticsOptions};
 use stayrail::solve::State;
@@ -194,6 +198,39 @@ fn main() -> stayrail::Result<()> {
     println!(
         "  kinds: {} global, {} coupled, {} cable",
         kinds[0], kinds[1], kinds[2]
+    );
+    // M-orthonormality of all the modes: max |XᵀMX − I|.
+    let t2 = Instant::now();
+    let asm = Assembler::new(&model)?;
+    let mut mv = vec![0.0; asm.nnz()];
+    asm.mass(&model, &state, &mut mv);
+    let mass = SymCsc::from_upper(neq, &asm.col_ptr, &asm.row_idx, &mv);
+    let m = md.count();
+    let mut x = vec![0.0; neq * m];
+    for i in 0..m {
+        x[i * neq..(i + 1) * neq].copy_from_slice(md.vector(i)?);
+    }
+    let mut mx = vec![0.0; neq * m];
+    mass.mul(&x, &mut mx, m);
+    let mut g = Mat::<f64>::zeros(m, m);
+    matmul(
+        g.as_mut(),
+        Accum::Replace,
+        MatRef::from_column_major_slice(&x, neq, m).transpose(),
+        MatRef::from_column_major_slice(&mx, neq, m),
+        1.0,
+        Par::Seq,
+    );
+    let mut worst = 0.0f64;
+    for i in 0..m {
+        for j in 0..m {
+            let e = if i == j { 1.0 } else { 0.0 };
+            worst = worst.max((g[(i, j)] - e).abs());
+        }
+    }
+    println!(
+        "  M-orthonormality of the {m} modes: max |XᵀMX − I| = {worst:.2e} ({:.1} s to check)",
+        t2.elapsed().as_secs_f64()
     );
     // The same problem for scipy.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/modal-bench");

@@ -555,6 +555,10 @@ fn slicing_windows_and_bands_match_the_dense_spectrum() {
         assert!(rel(a, b) < 1e-8, "mode {i}: {a} vs {b}");
     }
     let (ortho, _) = orthonormality_and_count(&model, &state, &sliced, 0.0);
+    println!(
+        "M-orthonormality across {} windows: {ortho:.2e}",
+        sliced.report().windows
+    );
     assert!(ortho < 1e-8, "M-orthonormality across windows {ortho}");
     // The band between modes 30 and 80 of the dense spectrum.
     let f_lo = 0.5 * (dense.freq(29).unwrap() + dense.freq(30).unwrap());
