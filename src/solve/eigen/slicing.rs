@@ -5,8 +5,8 @@
 //! negative pivots of the LDLᵀ factorisation of `K − σM` equals the number of (finite)
 //! eigenvalues below σ, `N(σ)`. The spectrum is cut into windows `[lo, hi)`, ascending:
 //!
-//! 1. a shift σ is placed a little above `lo` (at `lo` for the first window), where the
-//!    eigenvalue density of the last window predicts about `window` eigenvalues;
+//! 1. a shift σ is placed above `lo` (at `lo` for the first window), 0.6 of the way (in ω)
+//!    to where the eigenvalue density of the last window predicts `window` eigenvalues;
 //! 2. a block Lanczos run on `(K − σM)⁻¹ M`, kept M-orthogonal to the previous window's
 //!    eigenvectors, is extended until the converged Ritz values form an unbroken run from
 //!    `lo` (no unconverged Ritz value among them) of the size wanted;
@@ -125,8 +125,9 @@ enum Source {
     Locked(usize),
 }
 
-/// The lowest `opts.count` eigenpairs above `opts.lambda_lo` (and below `lambda_hi`),
-/// proved complete by Sturm counts. `f_shift` and `f_count` are two factorisations of the
+/// The lowest eigenpairs above `opts.lambda_lo`, ascending and proved complete by Sturm
+/// counts: at least `opts.count` of them (whole windows are returned, so a few more may
+/// come), or all up to the first window end beyond `lambda_hi`. `f_shift` and `f_count` are two factorisations of the
 /// pencil's pattern (one holds the Lanczos shift while the other counts).
 pub fn slice(
     pencil: &mut Pencil<'_>,
@@ -160,7 +161,7 @@ pub fn slice(
                 let w = sqrt_pos(lo);
                 // Extrapolate at most twice the last window's count.
                 let dw = width * (want as f64 / m as f64).min(2.0);
-                let s = (w + 0.4 * dw).powi(2);
+                let s = (w + 0.6 * dw).powi(2);
                 if hi_bound.is_finite() {
                     s.min(hi_bound)
                 } else {
@@ -445,7 +446,8 @@ mod tests {
         // Expected: the finite eigenvalues ascending (DOF 7's λ = 8 is infinite).
         let mut expect: Vec<f64> = (0..n).filter(|&i| i != 7).map(|i| k[i]).collect();
         expect.sort_by(f64::total_cmp);
-        assert_eq!(e.lambda.len(), 80);
+        // Whole windows are returned: at least the count asked for.
+        assert!(e.lambda.len() >= 80);
         for (a, b) in e.lambda.iter().zip(&expect) {
             assert!((a - b).abs() < 1e-8 * b, "{a} vs {b}");
         }
