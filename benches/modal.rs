@@ -2,15 +2,20 @@
 //! 20,000 DOFs about its self-weight state, then scipy's `eigsh` (ARPACK, shift-invert) on
 //! the exported matrices of the same model for comparison.
 //!
-//! Run: `cargo bench --bench modal` (optionally `-- COUNT SEGMENTS`). The scipy part needs
-//! `python3` with numpy and scipy; it is skipped with a notice otherwise.
+//! Run: `cargo bench --bench modal` (optionally `-- COUNT SEGMENTS BLOCK WINDOW TOL`). The scipy part needs
+//! `python3` with numpy and scipy; it is skipped with a notice otherwise, or on request
+//! with the environment variable `STAYRAIL_BENCH_NO_SCIPY=1`.
 //!
 //! The bridge: a 1200 m spine-beam deck (600 beams) with rigid outriggers, two towers of
 //! 200 m (80 beams each) at x = 300 and 900 m, and 128 stays in two inclined planes
 //! (16 per tower side and plane), each of 50 segments (MECS).
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par};
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{Material, Model, Section};
+use stayrail::solve::assembly::Assembler;
+use stayrail::solve::eigen::SymCsc;
 use stayrail::solve::modal::{self, ModalOptions, ModeKind};
 use stayrail::solve::statics::{StaticSolver, StaticsOptions};
 use stayrail::solve::State;
@@ -109,6 +114,19 @@ fn main() -> stayrail::Result<()> {
         .collect();
     let count: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(1000);
     let segments: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(50);
+    let defaults = ModalOptions::default();
+    let block: usize = args
+        .get(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(defaults.block);
+    let window: usize = args
+        .get(3)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(defaults.window);
+    let tol: f64 = args
+        .get(4)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(defaults.tol);
     let model = bridge(segments)?;
     let mut state = State::undeformed(&model);
     let t0 = Instant::now();
@@ -138,7 +156,10 @@ fn main() -> stayrail::Result<()> {
         &state,
         &ModalOptions {
             count: Some(count),
-            ..Default::default()
+            block,
+            window,
+            tol,
+            ..defaults
         },
     )?;
     let wall = t1.elapsed().as_secs_f64();
@@ -178,10 +199,46 @@ fn main() -> stayrail::Result<()> {
         "  kinds: {} global, {} coupled, {} cable",
         kinds[0], kinds[1], kinds[2]
     );
+    // M-orthonormality of all the modes: max |XᵀMX − I|.
+    let t2 = Instant::now();
+    let asm = Assembler::new(&model)?;
+    let mut mv = vec![0.0; asm.nnz()];
+    asm.mass(&model, &state, &mut mv);
+    let mass = SymCsc::from_upper(neq, &asm.col_ptr, &asm.row_idx, &mv);
+    let m = md.count();
+    let mut x = vec![0.0; neq * m];
+    for i in 0..m {
+        x[i * neq..(i + 1) * neq].copy_from_slice(md.vector(i)?);
+    }
+    let mut mx = vec![0.0; neq * m];
+    mass.mul(&x, &mut mx, m);
+    let mut g = Mat::<f64>::zeros(m, m);
+    matmul(
+        g.as_mut(),
+        Accum::Replace,
+        MatRef::from_column_major_slice(&x, neq, m).transpose(),
+        MatRef::from_column_major_slice(&mx, neq, m),
+        1.0,
+        Par::Seq,
+    );
+    let mut worst = 0.0f64;
+    for i in 0..m {
+        for j in 0..m {
+            let e = if i == j { 1.0 } else { 0.0 };
+            worst = worst.max((g[(i, j)] - e).abs());
+        }
+    }
+    println!(
+        "  M-orthonormality of the {m} modes: max |XᵀMX − I| = {worst:.2e} ({:.1} s to check)",
+        t2.elapsed().as_secs_f64()
+    );
     // The same problem for scipy.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/modal-bench");
     modal::export_matrices(&model, &state, &dir)?;
     md.save_csv(&dir.join("stayrail_modes.csv"))?;
+    if std::env::var_os("STAYRAIL_BENCH_NO_SCIPY").is_some() {
+        return Ok(());
+    }
     let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/modal_scipy.py");
     let out = Command::new("python3")
         .arg(&script)

@@ -5,8 +5,8 @@
 //! negative pivots of the LDLᵀ factorisation of `K − σM` equals the number of (finite)
 //! eigenvalues below σ, `N(σ)`. The spectrum is cut into windows `[lo, hi)`, ascending:
 //!
-//! 1. a shift σ is placed a little above `lo` (at `lo` for the first window), where the
-//!    eigenvalue density of the last window predicts about `window` eigenvalues;
+//! 1. a shift σ is placed above `lo` (at `lo` for the first window), 0.6 of the way (in ω)
+//!    to where the eigenvalue density of the last window predicts `window` eigenvalues;
 //! 2. a block Lanczos run on `(K − σM)⁻¹ M`, kept M-orthogonal to the previous window's
 //!    eigenvectors, is extended until the converged Ritz values form an unbroken run from
 //!    `lo` (no unconverged Ritz value among them) of the size wanted;
@@ -125,8 +125,9 @@ enum Source {
     Locked(usize),
 }
 
-/// The lowest `opts.count` eigenpairs above `opts.lambda_lo` (and below `lambda_hi`),
-/// proved complete by Sturm counts. `f_shift` and `f_count` are two factorisations of the
+/// The lowest eigenpairs above `opts.lambda_lo`, ascending and proved complete by Sturm
+/// counts: at least `opts.count` of them (whole windows are returned, so a few more may
+/// come), or all up to the first window end beyond `lambda_hi`. `f_shift` and `f_count` are two factorisations of the
 /// pencil's pattern (one holds the Lanczos shift while the other counts).
 pub fn slice(
     pencil: &mut Pencil<'_>,
@@ -145,6 +146,8 @@ pub fn slice(
     let (mut lo, mut n_lo) = (opts.lambda_lo, opts.count_lo);
     let hi_bound = opts.lambda_hi.unwrap_or(f64::INFINITY);
     let mut prev = Deflation::default();
+    // Converged eigenpairs above the last cut: (λ, x, M x), kept for the next window.
+    let mut carry: (Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
     // Density estimate of the last window: (eigenvalues, width in ω).
     let mut density: Option<(usize, f64)> = None;
     let cap_for = |m: usize| (4 * m + 4 * b).max(24 * b).min(n / b * b);
@@ -158,7 +161,7 @@ pub fn slice(
                 let w = sqrt_pos(lo);
                 // Extrapolate at most twice the last window's count.
                 let dw = width * (want as f64 / m as f64).min(2.0);
-                let s = (w + 0.4 * dw).powi(2);
+                let s = (w + 0.6 * dw).powi(2);
                 if hi_bound.is_finite() {
                     s.min(hi_bound)
                 } else {
@@ -173,10 +176,10 @@ pub fn slice(
             mass: pencil.mass,
             solves: 0,
         };
+        // Eigenpairs already converged above lo (carried from the last window) start locked.
+        let (mut locked, mut locked_x, mut locked_mx) = std::mem::take(&mut carry);
         let mut defl = prev.clone();
-        let mut locked: Vec<f64> = Vec::new();
-        let mut locked_x: Vec<f64> = Vec::new();
-        let mut locked_mx: Vec<f64> = Vec::new();
+        defl.extend(&locked_x, &locked_mx);
         let mut restarts = 0;
         lanczos.start(&mut op, &defl);
         let first_check = ((3 * want) / 2 + 2 * b).div_ceil(b) * b;
@@ -330,6 +333,24 @@ pub fn slice(
             .collect();
         let (mut rx, mut rmx) = (Vec::new(), Vec::new());
         lanczos.vectors(&set, &run_idx, &mut rx, &mut rmx);
+        // Converged pairs above hi need not be found again: carry them to the next window
+        // (its Sturm count checks them like the rest).
+        let above: Vec<(f64, usize)> = set
+            .pairs
+            .iter()
+            .filter(|r| r.residual <= opts.tol && r.lambda >= hi)
+            .map(|r| (r.lambda, r.index))
+            .collect();
+        let idx: Vec<usize> = above.iter().map(|a| a.1).collect();
+        lanczos.vectors(&set, &idx, &mut carry.1, &mut carry.2);
+        carry.0.extend(above.iter().map(|a| a.0));
+        for (i, &l) in locked.iter().enumerate() {
+            if l >= hi {
+                carry.0.push(l);
+                carry.1.extend_from_slice(&locked_x[i * n..(i + 1) * n]);
+                carry.2.extend_from_slice(&locked_mx[i * n..(i + 1) * n]);
+            }
+        }
         let mut window = Deflation::default();
         let mut next_run = 0;
         for a in &accepted {
@@ -373,4 +394,113 @@ pub fn slice(
 
 fn sqrt_pos(x: f64) -> f64 {
     x.max(0.0).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A diagonal pencil K = diag(k), M = diag(m) (upper CSC, diagonal only).
+    fn diagonal(k: &[f64], m: &[f64]) -> (Vec<usize>, Vec<usize>, Vec<f64>, Vec<f64>) {
+        let n = k.len();
+        ((0..=n).collect(), (0..n).collect(), k.to_vec(), m.to_vec())
+    }
+
+    /// Requirement: eigenvalues of multiplicity larger than the block size (12 copies,
+    /// block 4) and a massless DOF are all found over several windows, each proved by its
+    /// Sturm count; the vectors are M-orthonormal.
+    #[test]
+    fn multiple_eigenvalues_beyond_the_block_size_are_all_found() {
+        let n = 300;
+        // λ = k/m: 1..=n with λ = 50 repeated 12 times (replacing 50..61); DOF 7 massless.
+        let mut k: Vec<f64> = (1..=n).map(|i| i as f64).collect();
+        for v in k.iter_mut().take(61).skip(49) {
+            *v = 50.0;
+        }
+        let mut m = vec![1.0; n];
+        m[7] = 0.0;
+        let (cp, ri, kv, mv) = diagonal(&k, &m);
+        let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
+        let mut pencil = Pencil {
+            k: &kv,
+            m: &mv,
+            mass: &mass,
+            buf: vec![0.0; n],
+        };
+        let mut f1 = Factor::new(n, &cp, &ri);
+        let mut f2 = Factor::new(n, &cp, &ri);
+        let opts = SliceOptions {
+            lambda_lo: 0.0,
+            count_lo: 0,
+            lambda_hi: None,
+            count: 80,
+            block: 4,
+            window: 20,
+            tol: 1e-10,
+        };
+        let (e, r) = slice(&mut pencil, &mut f1, &mut f2, &opts).unwrap();
+        // A Krylov block holds at most `block` copies of a multiple eigenvalue: the Sturm
+        // count asks for 12, which come from the random directions that replace a lost
+        // rank (or from a restart).
+        assert!(r.windows >= 3, "{r:?}");
+        // Expected: the finite eigenvalues ascending (DOF 7's λ = 8 is infinite).
+        let mut expect: Vec<f64> = (0..n).filter(|&i| i != 7).map(|i| k[i]).collect();
+        expect.sort_by(f64::total_cmp);
+        // Whole windows are returned: at least the count asked for.
+        assert!(e.lambda.len() >= 80);
+        for (a, b) in e.lambda.iter().zip(&expect) {
+            assert!((a - b).abs() < 1e-8 * b, "{a} vs {b}");
+        }
+        for i in 0..80 {
+            for j in 0..80 {
+                let g = dot(&e.x[i * n..(i + 1) * n], &e.mx[j * n..(j + 1) * n]);
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((g - want).abs() < 1e-8, "({i}, {j}): {g}");
+            }
+        }
+    }
+
+    /// Requirement: single-vector Lanczos (block 1) holds one copy of a multiple eigenvalue
+    /// per run; a triple eigenvalue is still completed (by further runs kept M-orthogonal
+    /// to the copies found: a new window with its carried pairs, or a restart).
+    #[test]
+    fn single_vector_runs_complete_a_triple_eigenvalue() {
+        let n = 120;
+        let mut k: Vec<f64> = (1..=n).map(|i| i as f64).collect();
+        // λ = 3 three times, within the first (and only) window.
+        k[3] = 3.0;
+        k[4] = 3.0;
+        let m = vec![1.0; n];
+        let (cp, ri, kv, mv) = diagonal(&k, &m);
+        let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
+        let mut pencil = Pencil {
+            k: &kv,
+            m: &mv,
+            mass: &mass,
+            buf: vec![0.0; n],
+        };
+        let mut f1 = Factor::new(n, &cp, &ri);
+        let mut f2 = Factor::new(n, &cp, &ri);
+        let opts = SliceOptions {
+            lambda_lo: 0.0,
+            count_lo: 0,
+            lambda_hi: None,
+            count: 6,
+            block: 1,
+            window: 30,
+            tol: 1e-10,
+        };
+        let (e, r) = slice(&mut pencil, &mut f1, &mut f2, &opts).unwrap();
+        let mut expect = k.clone();
+        expect.sort_by(f64::total_cmp);
+        for (a, b) in e.lambda.iter().zip(&expect) {
+            assert!((a - b).abs() < 1e-8 * b, "{a} vs {b}");
+        }
+        assert!(e.lambda.len() >= 6);
+        assert!(r.windows + r.restarts >= 3, "{r:?}");
+    }
+
+    fn dot(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| x * y).sum()
+    }
 }
