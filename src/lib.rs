@@ -14,3 +14,6 @@ pub mod repl;
 pub mod script;
 
 pub use error::{Error, Result};
+pub mod contact;
+pub mod track;
+pub mod train;

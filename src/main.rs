@@ -37,11 +37,13 @@ fn main() -> ExitCode {
             }
         },
         Some(Command::Doc) => {
-            let (_, docs) = stayrail::script::create_engine(stayrail::script::ScriptEnv::new(
-                "out", None,
-            ));
+            let (_, docs) =
+                stayrail::script::create_engine(stayrail::script::ScriptEnv::new("out", None));
             for d in docs.iter() {
-                println!("## {}\n\n{}\n\n```rhai\n{}\n```\n", d.signature, d.doc, d.example);
+                println!(
+                    "## {}\n\n{}\n\n```rhai\n{}\n```\n",
+                    d.signature, d.doc, d.example
+                );
             }
             ExitCode::SUCCESS
         }

@@ -148,7 +148,9 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
     });
     let mut resolvers = rhai::module_resolvers::ModuleResolversCollection::new();
     if let Some(dir) = &env.script_dir {
-        resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(dir));
+        resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
+            dir,
+        ));
     }
     resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
         stdlib_dir(),

@@ -146,7 +146,10 @@ impl<'a> Opts<'a> {
         if x > 0.0 {
             Ok(x)
         } else {
-            Err(Error::input(format!("{} must be > 0, got {x}", self.what(key))))
+            Err(Error::input(format!(
+                "{} must be > 0, got {x}",
+                self.what(key)
+            )))
         }
     }
 
@@ -162,7 +165,10 @@ impl<'a> Opts<'a> {
         if x >= 0.0 {
             Ok(x)
         } else {
-            Err(Error::input(format!("{} must be >= 0, got {x}", self.what(key))))
+            Err(Error::input(format!(
+                "{} must be >= 0, got {x}",
+                self.what(key)
+            )))
         }
     }
 
@@ -186,11 +192,11 @@ impl<'a> Opts<'a> {
     pub fn str_opt(&self, key: &str) -> Result<Option<String>> {
         match self.get(key) {
             None => Ok(None),
-            Some(v) => v
-                .clone()
-                .into_string()
-                .map(Some)
-                .map_err(|t| Error::input(format!("{} must be a string, got {t}", self.what(key)))),
+            Some(v) => {
+                v.clone().into_string().map(Some).map_err(|t| {
+                    Error::input(format!("{} must be a string, got {t}", self.what(key)))
+                })
+            }
         }
     }
 
@@ -207,7 +213,9 @@ impl<'a> Opts<'a> {
 
     /// An optional array of ids.
     pub fn indices_opt(&self, key: &str) -> Result<Option<Vec<usize>>> {
-        self.get(key).map(|v| indices(v, &self.what(key))).transpose()
+        self.get(key)
+            .map(|v| indices(v, &self.what(key)))
+            .transpose()
     }
 
     /// An optional nested option map.
@@ -230,7 +238,10 @@ mod tests {
     use super::*;
 
     fn map(pairs: &[(&str, Dynamic)]) -> Map {
-        pairs.iter().map(|(k, v)| ((*k).into(), v.clone())).collect()
+        pairs
+            .iter()
+            .map(|(k, v)| ((*k).into(), v.clone()))
+            .collect()
     }
 
     #[test]
@@ -246,7 +257,9 @@ mod tests {
     #[test]
     fn unknown_and_missing_keys_list_the_accepted_ones() {
         let m = map(&[("e", Dynamic::from_int(1)), ("bogus", Dynamic::from_int(2))]);
-        let e = Opts::new(&m, "material", &["e", "nu", "rho"]).err().unwrap();
+        let e = Opts::new(&m, "material", &["e", "nu", "rho"])
+            .err()
+            .unwrap();
         assert_eq!(
             e.to_string(),
             "material: unknown key 'bogus'; accepted keys: e, nu, rho"

@@ -1,0 +1,596 @@
+//! Contact geometry of a wheelset on two rails by the trace-line method, and the contact
+//! forces that follow from it.
+//!
+//! The wheelset (lateral y, vertical z, roll φ, yaw ψ relative to the track; z = 0 when
+//! the centred wheels just touch the rails) has its axle along
+//! `l = (−cos φ sin ψ, cos φ cos ψ, sin φ)`. On each circle of the wheel profile
+//! (axial coordinate η, radius R, slope R' = dR/dη) the possible contact point is the
+//! point whose surface normal has no x component, because the rail is straight along x:
+//! `P = C + η l + R u` with `u_x = R' l_x`,
+//! `u_y = (−R' l_x² l_y + m l_z)/(1 − l_x²)`, `u_z = (−R' l_x² l_z − m l_y)/(1 − l_x²)`,
+//! `m = √(1 − l_x²(1 + R'²))` (derived for this code; the same trace line as Chen & Zhai's,
+//! reference.md §3.5, there written with z down). The contact point of a profile region
+//! (tread, flange) is the point of the trace line with the smallest vertical distance to
+//! the rail surface; a negative distance is the compression that Hertz's law turns into
+//! a normal force.
+
+use super::creep::{creep_coefficients, creep_forces};
+use super::hertz::{self, Curvatures};
+use super::profile::{RailProfile, WheelProfile};
+use super::{ContactPatch, RailState, WheelContact};
+use crate::{Error, Result};
+
+/// How the Hertz contact constant G is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum HertzConstant {
+    /// Zhai's empirical formula for the wheel's tread kind at the rolling radius.
+    Zhai,
+    /// Exact Hertz from the profile curvatures at the contact point.
+    Exact,
+}
+
+/// Material, friction and track-geometry parameters of the contact.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ContactParams {
+    /// Young's modulus of wheel and rail, Pa.
+    pub e: f64,
+    /// Poisson ratio.
+    pub nu: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// Track gauge, m.
+    pub gauge: f64,
+    /// Rail cant (inclination towards the track centre), rad.
+    pub cant: f64,
+    /// Nominal wheel radius (at s = 0), m.
+    pub r0: f64,
+    /// Half distance between tape circles, m.
+    pub b0: f64,
+    /// Contact constant.
+    pub constant: HertzConstant,
+}
+
+impl Default for ContactParams {
+    /// E 2.06e11 Pa, ν 0.3, μ 0.3, gauge 1.435 m, cant 1/40, r0 0.42 m, b0 0.7465 m
+    /// (reference.md §3: VTCM's values), Zhai's constant.
+    fn default() -> Self {
+        ContactParams {
+            e: 2.06e11,
+            nu: 0.3,
+            mu: 0.3,
+            gauge: 1.435,
+            cant: (1.0f64 / 40.0).atan(),
+            r0: 0.42,
+            b0: 0.7465,
+            constant: HertzConstant::Zhai,
+        }
+    }
+}
+
+/// A contact model ready to evaluate: wheel and rail profiles prepared as tables.
+#[derive(Debug, Clone)]
+pub struct ContactModel {
+    /// Parameters.
+    pub params: ContactParams,
+    kind: super::profile::TreadKind,
+    // wheel: s, r, dr/ds, transverse curvature (convex positive)
+    ws: Vec<f64>,
+    wr: Vec<f64>,
+    wd: Vec<f64>,
+    wk: Vec<f64>,
+    /// First wheel-point index of the tread region (points before it are the flange).
+    split: usize,
+    // left rail, canted, on a uniform lateral grid relative to the head reference point
+    y0: f64,
+    dy: f64,
+    rz: Vec<f64>,
+    rs: Vec<f64>,
+    rk: Vec<f64>,
+    /// Lateral position of the left rail's head reference point (the right one mirrors).
+    pub rail_offset: f64,
+    z_ref: f64,
+    /// Rolling radius of the centred wheelset: the wheel spins at speed / this radius.
+    pub r_roll: f64,
+}
+
+/// Derivative and curvature of sampled y(x) by central differences over `half` points.
+fn slope_curvature(x: &[f64], y: &[f64], i: usize, half: usize) -> (f64, f64) {
+    let n = x.len();
+    let a = i.saturating_sub(half);
+    let b = (i + half).min(n - 1);
+    let (a1, b1) = (i.saturating_sub(1), (i + 1).min(n - 1));
+    let d1 = (y[b1] - y[a1]) / (x[b1] - x[a1]);
+    // second derivative from the slopes of the two wider half-intervals
+    let curv = if a < i && b > i {
+        let sl = (y[i] - y[a]) / (x[i] - x[a]);
+        let sr = (y[b] - y[i]) / (x[b] - x[i]);
+        2.0 * (sr - sl) / (x[b] - x[a])
+    } else {
+        0.0
+    };
+    (d1, curv)
+}
+
+/// Where one contact search ended: fractional wheel-point index and its vertical gap.
+#[derive(Clone, Copy)]
+struct Hit {
+    i: usize,
+    gap: f64,
+}
+
+impl ContactModel {
+    /// Prepare `wheel` on `rail` with `params`.
+    pub fn new(wheel: &WheelProfile, rail: &RailProfile, params: ContactParams) -> Result<Self> {
+        let p = params;
+        for (name, v, ok) in [
+            ("e", p.e, p.e > 0.0),
+            ("nu", p.nu, (0.0..=0.5).contains(&p.nu)),
+            ("mu", p.mu, p.mu >= 0.0),
+            ("gauge", p.gauge, p.gauge > 0.0),
+            ("cant", p.cant, p.cant.abs() < 0.2),
+            ("r0", p.r0, p.r0 > 0.0),
+            ("b0", p.b0, p.b0 > 0.0),
+        ] {
+            if !(v.is_finite() && ok) {
+                return Err(Error::input(format!(
+                    "contact: '{name}' is out of range: {v}"
+                )));
+            }
+        }
+        let n = wheel.s.len();
+        let (mut wd, mut wk) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
+            let (d, c) = slope_curvature(&wheel.s, &wheel.r, i, 5);
+            wd[i] = d;
+            wk[i] = -c / (1.0 + d * d).powf(1.5);
+        }
+        let split = wheel.s.partition_point(|&s| s < wheel.flange_split);
+        // canted left rail: (Y, Z) = rot(+cant)(t, h)
+        let (cg, sg) = (p.cant.cos(), p.cant.sin());
+        let yy: Vec<f64> = rail
+            .t
+            .iter()
+            .zip(&rail.h)
+            .map(|(t, h)| t * cg - h * sg)
+            .collect();
+        let zz: Vec<f64> = rail
+            .t
+            .iter()
+            .zip(&rail.h)
+            .map(|(t, h)| t * sg + h * cg)
+            .collect();
+        if yy.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(Error::input(format!(
+                "contact: rail profile '{}' turns back on itself after the cant (a side too steep)",
+                rail.name
+            )));
+        }
+        let dy = 5.0e-5;
+        let y0 = yy[0];
+        let m = ((yy[yy.len() - 1] - y0) / dy).floor() as usize;
+        let mut rz = Vec::with_capacity(m + 1);
+        let mut rs = Vec::with_capacity(m + 1);
+        let mut rk = Vec::with_capacity(m + 1);
+        let mut sl = vec![0.0; yy.len()];
+        let mut cu = vec![0.0; yy.len()];
+        for j in 0..yy.len() {
+            let (d, c) = slope_curvature(&yy, &zz, j, 5);
+            sl[j] = d;
+            cu[j] = -c / (1.0 + d * d).powf(1.5);
+        }
+        for k in 0..=m {
+            let y = y0 + k as f64 * dy;
+            rz.push(hertz::interp(&yy, &zz, y));
+            rs.push(hertz::interp(&yy, &sl, y));
+            rk.push(hertz::interp(&yy, &cu, y));
+        }
+        let (tg, hg) = rail.gauge_point;
+        let rail_offset = p.gauge / 2.0 - (tg * cg - hg * sg);
+        let mut model = ContactModel {
+            params,
+            kind: wheel.kind,
+            ws: wheel.s.clone(),
+            wr: wheel.r.clone(),
+            wd,
+            wk,
+            split,
+            y0,
+            dy,
+            rz,
+            rs,
+            rk,
+            rail_offset,
+            z_ref: 0.0,
+            r_roll: params.r0,
+        };
+        // z_ref: the gap of the centred wheelset, so that z = 0 means just touching.
+        let hit = model
+            .search(1.0, &[0.0; 4], &RailState::default(), model.split, n)
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "contact: wheel '{}' does not lie over rail '{}' when centred (gauge {} m, \
+                     b0 {} m)",
+                    wheel.name, rail.name, p.gauge, p.b0
+                ))
+            })?;
+        model.z_ref = hit.gap;
+        let mut c = WheelContact::default();
+        model.wheel(
+            1.0,
+            &[0.0, -1e-6, 0.0, 0.0],
+            &[0.0; 4],
+            1.0,
+            &RailState::default(),
+            &mut c,
+        );
+        model.r_roll = c.patches[0].rolling_radius;
+        if !(model.r_roll > 0.0) {
+            return Err(Error::input(format!(
+                "contact: the tread of wheel '{}' does not touch rail '{}' when centred",
+                wheel.name, rail.name
+            )));
+        }
+        Ok(model)
+    }
+
+    /// Rail height, slope and transverse curvature of the left rail table at lateral
+    /// coordinate `y` (relative to the head reference point), if on the head.
+    fn rail_at(&self, y: f64) -> Option<(f64, f64, f64)> {
+        let u = (y - self.y0) / self.dy;
+        if u < 0.0 || u >= (self.rz.len() - 1) as f64 {
+            return None;
+        }
+        let k = u as usize;
+        let t = u - k as f64;
+        let lerp = |v: &[f64]| v[k] + t * (v[k + 1] - v[k]);
+        Some((lerp(&self.rz), lerp(&self.rs), lerp(&self.rk)))
+    }
+
+    /// The trace-line point of wheel point `i` (or fractional `(s, r, dr)`) and its gap.
+    /// Returns (P in track axes relative to the wheelset centre's x, gap, rail-frame
+    /// lateral coordinate mirrored to the left rail).
+    #[allow(clippy::too_many_arguments)]
+    fn trace(
+        &self,
+        side: f64,
+        q: &[f64; 4],
+        rail: &RailState,
+        s: f64,
+        r: f64,
+        drds: f64,
+    ) -> Option<([f64; 3], f64, f64)> {
+        let (sp, cp) = q[2].sin_cos();
+        let (sy, cy) = q[3].sin_cos();
+        let l = [-cp * sy, cp * cy, sp];
+        let eta = side * (self.params.b0 + s);
+        let rp = side * drds; // dR/dη
+        let lx2 = l[0] * l[0];
+        let m2 = 1.0 - lx2 * (1.0 + rp * rp);
+        if m2 <= 0.0 {
+            return None;
+        }
+        let m = m2.sqrt();
+        let d = 1.0 - lx2;
+        let u = [
+            rp * l[0],
+            (-rp * lx2 * l[1] + m * l[2]) / d,
+            (-rp * lx2 * l[2] - m * l[1]) / d,
+        ];
+        let c = [0.0, q[0], self.params.r0 + q[1] - self.z_ref];
+        let p = [
+            c[0] + eta * l[0] + r * u[0],
+            c[1] + eta * l[1] + r * u[1],
+            c[2] + eta * l[2] + r * u[2],
+        ];
+        // into the rail's frame: translate to its head reference, rotate by −roll, mirror
+        let dyv = p[1] - (side * self.rail_offset + rail.y);
+        let dzv = p[2] - rail.z;
+        let (sr, cr) = rail.roll.sin_cos();
+        let yr = dyv * cr + dzv * sr;
+        let zr = -dyv * sr + dzv * cr;
+        let ym = side * yr;
+        let (z, _, _) = self.rail_at(ym)?;
+        Some((p, zr - z, ym))
+    }
+
+    /// Smallest gap over wheel points `lo..hi`, walking downhill from `start` (the last
+    /// contact point): the gap along a region's trace line has one minimum. Falls back to
+    /// a full search when the start is off the rail.
+    #[allow(clippy::too_many_arguments)]
+    fn search_from(
+        &self,
+        side: f64,
+        q: &[f64; 4],
+        rail: &RailState,
+        lo: usize,
+        hi: usize,
+        start: usize,
+    ) -> Option<Hit> {
+        let g = |i: usize| {
+            self.trace(side, q, rail, self.ws[i], self.wr[i], self.wd[i])
+                .map(|t| t.1)
+        };
+        let i0 = start.clamp(lo + 1, hi - 2);
+        let Some(g0) = g(i0) else {
+            return self.search(side, q, rail, lo, hi);
+        };
+        let mut best = Hit { i: i0, gap: g0 };
+        for dir in [1isize, -1] {
+            let mut i = i0 as isize;
+            loop {
+                let j = i + dir;
+                if j < lo as isize || j >= hi as isize {
+                    break;
+                }
+                match g(j as usize) {
+                    Some(gj) if gj < best.gap => {
+                        best = Hit {
+                            i: j as usize,
+                            gap: gj,
+                        };
+                        i = j;
+                    }
+                    _ => break,
+                }
+            }
+            if best.i != i0 {
+                break;
+            }
+        }
+        Some(best).filter(|b| b.i > lo && b.i + 1 < hi)
+    }
+
+    /// Smallest gap over wheel points `lo..hi`, if it is an interior minimum.
+    fn search(
+        &self,
+        side: f64,
+        q: &[f64; 4],
+        rail: &RailState,
+        lo: usize,
+        hi: usize,
+    ) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        for i in lo..hi {
+            if let Some((_, gap, _)) = self.trace(side, q, rail, self.ws[i], self.wr[i], self.wd[i])
+            {
+                if best.is_none_or(|b| gap < b.gap) {
+                    best = Some(Hit { i, gap });
+                }
+            }
+        }
+        // a minimum on the region's edge belongs to the neighbouring region (or to none)
+        best.filter(|b| b.i > lo && b.i + 1 < hi)
+    }
+
+    /// Contacts of the wheel on `side` (+1 left, −1 right) for wheelset displacements
+    /// `q = [y, z, roll, yaw]`, rates `qd`, forward `speed` (m/s) and the rail state.
+    pub fn wheel(
+        &self,
+        side: f64,
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        speed: f64,
+        rail: &RailState,
+        out: &mut WheelContact,
+    ) {
+        let n = self.ws.len();
+        let regions = [(self.split, n), (0, self.split)];
+        for (k, &(lo, hi)) in regions.iter().enumerate() {
+            out.patches[k] = ContactPatch::default();
+            if hi < lo + 3 {
+                continue;
+            }
+            let found = match out.hint[k] {
+                Some(h) => self.search_from(side, q, rail, lo, hi, h),
+                None => self.search(side, q, rail, lo, hi),
+            };
+            out.hint[k] = found.map(|h| h.i);
+            if let Some(hit) = found {
+                if hit.gap < 0.0 {
+                    self.patch(side, q, qd, speed, rail, hit, &mut out.patches[k]);
+                }
+            }
+        }
+    }
+
+    /// Refine a hit between neighbouring points and evaluate its forces.
+    #[allow(clippy::too_many_arguments)]
+    fn patch(
+        &self,
+        side: f64,
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        speed: f64,
+        rail: &RailState,
+        hit: Hit,
+        out: &mut ContactPatch,
+    ) {
+        let i = hit.i;
+        let g = |j: usize| {
+            self.trace(side, q, rail, self.ws[j], self.wr[j], self.wd[j])
+                .map_or(f64::INFINITY, |t| t.1)
+        };
+        let (gm, g0, gp) = (g(i - 1), hit.gap, g(i + 1));
+        let den = gm - 2.0 * g0 + gp;
+        let off = if den > 0.0 && den.is_finite() {
+            (0.5 * (gm - gp) / den).clamp(-0.5, 0.5)
+        } else {
+            0.0
+        };
+        let (j, t) = if off < 0.0 {
+            (i - 1, 1.0 + off)
+        } else {
+            (i, off)
+        };
+        let lerp = |v: &[f64]| v[j] + t * (v[j + 1] - v[j]);
+        let (s, r, drds, kw) = (
+            lerp(&self.ws),
+            lerp(&self.wr),
+            lerp(&self.wd),
+            lerp(&self.wk),
+        );
+        let Some((p, gap, ym)) = self.trace(side, q, rail, s, r, drds) else {
+            return;
+        };
+        let Some((_, slope_l, kr)) = self.rail_at(ym) else {
+            return;
+        };
+        if gap >= 0.0 {
+            return;
+        }
+        let pr = &self.params;
+        // rail-frame slope (mirrored back for the right rail) and normal, then to track axes
+        let slope = side * slope_l;
+        let hyp = (1.0 + slope * slope).sqrt();
+        let (sr, cr) = rail.roll.sin_cos();
+        let (nyr, nzr) = (-slope / hyp, 1.0 / hyp);
+        let nrm = [0.0, nyr * cr - nzr * sr, nyr * sr + nzr * cr];
+        let cos_d = 1.0 / hyp;
+        let compression = -gap * cos_d;
+        // Hertz: curvature sums (wheel in the rolling direction cos δ / r; rail straight)
+        let a_sum = 0.5 * cos_d / r;
+        let b_sum = (0.5 * (kw + kr)).max(0.1 * a_sum);
+        let k = Curvatures { a_sum, b_sum };
+        let gc = match pr.constant {
+            HertzConstant::Zhai => hertz::zhai_constant(self.kind, r),
+            HertzConstant::Exact => hertz::exact_constant(k, pr.e, pr.nu),
+        };
+        let nf = hertz::normal_force(compression, gc);
+        let (a, b) = hertz::ellipse(k, nf, pr.e, pr.nu);
+        // kinematics: wheel material velocity at P minus rail material velocity at P
+        let rho = [p[0], p[1] - q[0], p[2] - (pr.r0 + q[1] - self.z_ref)];
+        let (sp, cp) = q[2].sin_cos();
+        let (sy, cy) = q[3].sin_cos();
+        let l = [-cp * sy, cp * cy, sp];
+        let spin = speed / self.r_roll;
+        let om = [qd[2] + spin * l[0], spin * l[1], qd[3] + spin * l[2]];
+        let cross = [
+            om[1] * rho[2] - om[2] * rho[1],
+            om[2] * rho[0] - om[0] * rho[2],
+            om[0] * rho[1] - om[1] * rho[0],
+        ];
+        let dyv = p[1] - (side * self.rail_offset + rail.y);
+        let dzv = p[2] - rail.z;
+        let dv = [
+            speed + cross[0],
+            qd[0] + cross[1] - (rail.vy - rail.vroll * dzv),
+            qd[1] + cross[2] - (rail.vz + rail.vroll * dyv),
+        ];
+        let e2 = [0.0, nrm[2], -nrm[1]];
+        let xi = [
+            dv[0] / speed,
+            (dv[1] * e2[1] + dv[2] * e2[2]) / speed,
+            ((om[0] - rail.vroll) * nrm[0] + om[1] * nrm[1] + om[2] * nrm[2]) / speed,
+        ];
+        let shear = pr.e / (2.0 * (1.0 + pr.nu));
+        let f = creep_coefficients(a, b, shear, pr.nu);
+        let (fx, fy, mz) = creep_forces(xi, f, nf, pr.mu);
+        *out = ContactPatch {
+            active: nf > 0.0,
+            point: p,
+            normal: nrm,
+            compression,
+            normal_force: nf,
+            force: [fx, nf * nrm[1] + fy * e2[1], nf * nrm[2] + fy * e2[2]],
+            spin_moment: mz,
+            rolling_radius: r,
+            angle: slope.atan(),
+            creepage: xi,
+            ellipse: [a, b],
+        };
+    }
+
+    /// Contacts of both wheels (left, right) and the generalized forces they put on the
+    /// wheelset DOFs `[y, z, roll, yaw]`; `creep = false` keeps only the normal forces
+    /// (statics).
+    pub fn wheelset(
+        &self,
+        q: &[f64; 4],
+        qd: &[f64; 4],
+        speed: f64,
+        rails: &[RailState; 2],
+        out: &mut [WheelContact; 2],
+        creep: bool,
+    ) -> [f64; 4] {
+        let mut gen = [0.0; 4];
+        for (w, side) in [1.0, -1.0].into_iter().enumerate() {
+            self.wheel(side, q, qd, speed, &rails[w], &mut out[w]);
+            if !creep {
+                for p in out[w].patches.iter_mut().filter(|p| p.active) {
+                    let n = p.normal_force;
+                    p.force = [0.0, n * p.normal[1], n * p.normal[2]];
+                    p.spin_moment = 0.0;
+                }
+            }
+            for p in out[w].patches.iter().filter(|p| p.active) {
+                let rho = [
+                    p.point[0],
+                    p.point[1] - q[0],
+                    p.point[2] - (self.params.r0 + q[1] - self.z_ref),
+                ];
+                let f = p.force;
+                let m = [
+                    rho[1] * f[2] - rho[2] * f[1] + p.spin_moment * p.normal[0],
+                    rho[2] * f[0] - rho[0] * f[2] + p.spin_moment * p.normal[1],
+                    rho[0] * f[1] - rho[1] * f[0] + p.spin_moment * p.normal[2],
+                ];
+                gen[0] += f[1];
+                gen[1] += f[2];
+                gen[2] += m[0];
+                gen[3] += m[2];
+            }
+        }
+        gen
+    }
+
+    /// Smallest vertical gap of the wheel on `side` over its whole profile.
+    fn min_gap(&self, side: f64, q: &[f64; 4]) -> Option<f64> {
+        let rail = RailState::default();
+        (0..self.ws.len())
+            .filter_map(|i| self.trace(side, q, &rail, self.ws[i], self.wr[i], self.wd[i]))
+            .map(|t| t.1)
+            .min_by(f64::total_cmp)
+    }
+
+    /// Contact geometry of the table method: for a wheelset displaced laterally by `y`
+    /// with yaw `yaw`, find the height and roll at which both wheels touch (compression
+    /// 1 µm), and return `(z, roll, [left, right])`, each wheel's
+    /// `(rolling radius, contact angle, contact-point y)` of its most compressed patch.
+    pub fn geometry_at(&self, y: f64, yaw: f64) -> Result<(f64, f64, [(f64, f64, f64); 2])> {
+        let mut q = [y, 0.0, 0.0, yaw];
+        let eps = 1.0e-6;
+        for _ in 0..60 {
+            let gl = self.min_gap(1.0, &q);
+            let gr = self.min_gap(-1.0, &q);
+            let (Some(gl), Some(gr)) = (gl, gr) else {
+                return Err(Error::input(format!(
+                    "contact geometry: at y = {y} m a wheel runs off its rail"
+                )));
+            };
+            let (rl, rr) = (gl + eps, gr + eps);
+            if rl.abs().max(rr.abs()) < 1e-12 {
+                break;
+            }
+            // d gap / dz = 1, d gap_L / dφ ≈ +b0, d gap_R / dφ ≈ −b0
+            q[1] -= 0.5 * (rl + rr);
+            q[2] -= 0.5 * (rl - rr) / self.params.b0;
+        }
+        let mut out = [(0.0, 0.0, 0.0); 2];
+        for (w, side) in [1.0, -1.0].into_iter().enumerate() {
+            let mut c = WheelContact::default();
+            self.wheel(side, &q, &[0.0; 4], 1.0, &RailState::default(), &mut c);
+            let best = c
+                .patches
+                .iter()
+                .filter(|p| p.active)
+                .max_by(|a, b| a.compression.total_cmp(&b.compression))
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "contact geometry: at y = {y} m a wheel found no contact"
+                    ))
+                })?;
+            out[w] = (best.rolling_radius, best.angle, best.point[1]);
+        }
+        Ok((q[1], q[2], out))
+    }
+}

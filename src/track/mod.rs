@@ -1,0 +1,3 @@
+//! The track: irregularity spectra and samples (the track-on-deck model comes later).
+
+pub mod irregularity;

@@ -1,0 +1,312 @@
+//! One vehicle integrated in time by Newmark-beta (average acceleration), with the
+//! wheel–rail contact forces evaluated from the rail state under each wheel.
+//!
+//! The step protocol serves both the rigid track and the coupled train–bridge loop:
+//! [`VehicleDynamics::trial`] advances a trial state from the committed one for given rail
+//! states at the end of the step (it may be called repeatedly within a step, each call
+//! starting again from the committed state) and leaves the wheel–rail forces in
+//! [`VehicleDynamics::contacts`]; [`VehicleDynamics::commit`] accepts the trial state.
+//! Nothing is allocated per step.
+
+use super::vehicle::{wheelset_dof, VehicleParams, NDOF, NWS};
+use crate::contact::{ContactModel, RailState, WheelContact};
+use crate::{Error, Result};
+use nalgebra::{SMatrix, SVector};
+use std::sync::Arc;
+
+type Mat = SMatrix<f64, NDOF, NDOF>;
+type Vec31 = SVector<f64, NDOF>;
+
+/// Newmark average-acceleration constants (β = 1/4, γ = 1/2: unconditionally stable, no
+/// numerical damping).
+const BETA: f64 = 0.25;
+const GAMMA: f64 = 0.5;
+
+/// Number of wheels of a vehicle (left and right of each wheelset).
+pub const NWHEELS: usize = 2 * NWS;
+
+/// A vehicle in motion: matrices, committed and trial states, contact forces.
+#[derive(Debug, Clone)]
+pub struct VehicleDynamics {
+    /// The vehicle.
+    pub params: VehicleParams,
+    contact: Arc<ContactModel>,
+    m: Vec31,
+    c: Mat,
+    k: Mat,
+    gravity: Vec31,
+    kinv: Mat,
+    dt: f64,
+    speed: f64,
+    /// Committed displacement, velocity, acceleration (from the undeformed, just-touching
+    /// position).
+    pub u: Vec31,
+    /// Committed velocity.
+    pub v: Vec31,
+    /// Committed acceleration.
+    pub a: Vec31,
+    /// Trial displacement.
+    pub ut: Vec31,
+    /// Trial velocity.
+    pub vt: Vec31,
+    /// Trial acceleration.
+    pub at: Vec31,
+    /// Wheel–rail contacts of the trial state, wheels ordered (wheelset 0 left, right,
+    /// wheelset 1 left, …).
+    pub contacts: [WheelContact; NWHEELS],
+    committed_contacts: [WheelContact; NWHEELS],
+    /// Newton iterations of the last trial.
+    pub iterations: usize,
+}
+
+/// Displacements below this change are converged (m or rad).
+const TOL: f64 = 1.0e-11;
+const MAX_ITER: usize = 60;
+
+impl VehicleDynamics {
+    /// Set up `params` running at `speed` (m/s, > 0) with step `dt` on the contact model,
+    /// in static equilibrium on the rails `rails` (one state per wheel).
+    pub fn new(
+        params: VehicleParams,
+        contact: Arc<ContactModel>,
+        speed: f64,
+        dt: f64,
+        rails: &[RailState; NWHEELS],
+    ) -> Result<Self> {
+        params.validate()?;
+        if !(speed > 0.0 && speed.is_finite()) {
+            return Err(Error::input(format!(
+                "run: speed must be > 0 m/s, got {speed}"
+            )));
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::input(format!("run: dt must be > 0 s, got {dt}")));
+        }
+        let mats = params.matrices();
+        let m = Vec31::from_column_slice(&mats.m);
+        let gravity = Vec31::from_column_slice(&params.gravity());
+        let mut d = VehicleDynamics {
+            params,
+            contact,
+            m,
+            c: mats.c,
+            k: mats.k,
+            gravity,
+            kinv: Mat::zeros(),
+            dt,
+            speed,
+            u: Vec31::zeros(),
+            v: Vec31::zeros(),
+            a: Vec31::zeros(),
+            ut: Vec31::zeros(),
+            vt: Vec31::zeros(),
+            at: Vec31::zeros(),
+            contacts: [WheelContact::default(); NWHEELS],
+            committed_contacts: [WheelContact::default(); NWHEELS],
+            iterations: 0,
+        };
+        d.equilibrate(rails)?;
+        d.factor()?;
+        Ok(d)
+    }
+
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Wheel–rail generalized forces of state (u, v) into `f` (only wheelset DOFs).
+    fn contact_forces(
+        &mut self,
+        u: &Vec31,
+        v: &Vec31,
+        speed: f64,
+        rails: &[RailState; NWHEELS],
+        f: &mut Vec31,
+        creep: bool,
+    ) {
+        f.fill(0.0);
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            let q = [u[i], u[i + 1], u[i + 2], u[i + 3]];
+            let qd = [v[i], v[i + 1], v[i + 2], v[i + 3]];
+            let pair: &mut [WheelContact; 2] = (&mut self.contacts[2 * w..2 * w + 2])
+                .try_into()
+                .expect("two wheels per wheelset");
+            let r = [rails[2 * w], rails[2 * w + 1]];
+            // statics: normal forces only (no rolling, no creep)
+            let g = self.contact.wheelset(&q, &qd, speed, &r, pair, creep);
+            for (k, gk) in g.iter().enumerate() {
+                f[i + k] = *gk;
+            }
+        }
+    }
+
+    /// Static equilibrium under gravity on `rails` (normal contact forces only): Newton
+    /// with the suspension stiffness plus the Hertz stiffness at the static load.
+    fn equilibrate(&mut self, rails: &[RailState; NWHEELS]) -> Result<()> {
+        let p0 = self.params.total_mass() * super::GRAVITY / NWHEELS as f64;
+        let g = crate::contact::hertz::zhai_constant(
+            crate::contact::profile::TreadKind::Conical,
+            self.params.r0,
+        );
+        let kh = 1.5 * p0.powf(1.0 / 3.0) / g;
+        let mut kt = self.k;
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            kt[(i, i)] += 1.0e7; // lateral: the contact angles hold it; this only regularises
+            kt[(i + 1, i + 1)] += 2.0 * kh;
+            kt[(i + 2, i + 2)] += 2.0 * kh * self.params.b0 * self.params.b0;
+            kt[(i + 3, i + 3)] += 1.0e7;
+        }
+        let kinv = kt.try_inverse().ok_or_else(|| {
+            Error::input("vehicle: the static stiffness is singular (a motion is not held)")
+        })?;
+        let mut u = Vec31::zeros();
+        // start from the wheels compressed by the static load
+        let d0 = crate::contact::hertz::compression(p0, g);
+        for w in 0..NWS {
+            u[wheelset_dof(w) + 1] = -d0;
+        }
+        let mut f = Vec31::zeros();
+        let zero = Vec31::zeros();
+        let mut res_norm = f64::INFINITY;
+        for _ in 0..400 {
+            self.contact_forces(&u, &zero, self.speed, rails, &mut f, false);
+            let r = self.gravity + f - self.k * u;
+            let du = kinv * r;
+            u += du;
+            res_norm = du.amax();
+            if res_norm < 1e-13 {
+                break;
+            }
+        }
+        if !(res_norm < 1e-9) {
+            return Err(Error::NoConvergence(format!(
+                "vehicle: no static equilibrium on the rails (last correction {res_norm:e} m)"
+            )));
+        }
+        self.u = u;
+        self.ut = u;
+        // committed contact forces with creep (zero velocities) at the static state
+        let mut f = Vec31::zeros();
+        let v0 = Vec31::zeros();
+        self.contact_forces(&u, &v0, self.speed, rails, &mut f, true);
+        self.a = (self.gravity + f - self.k * u).component_div(&self.m);
+        self.at = self.a;
+        self.committed_contacts = self.contacts;
+        Ok(())
+    }
+
+    /// Effective matrix of the modified Newton iteration: K + a0 M + a1 C plus the Hertz
+    /// stiffness and the creep damping (f22/V laterally, f11 b0²/V in yaw) at the static
+    /// state, inverted once.
+    fn factor(&mut self) -> Result<()> {
+        let a0 = 1.0 / (BETA * self.dt * self.dt);
+        let a1 = GAMMA / (BETA * self.dt);
+        let mut ke = self.k + self.c * a1;
+        for i in 0..NDOF {
+            ke[(i, i)] += a0 * self.m[i];
+        }
+        let b0 = self.params.b0;
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            for wc in &self.contacts[2 * w..2 * w + 2] {
+                for p in wc.patches.iter().filter(|p| p.active) {
+                    let kh = 1.5 * p.normal_force / p.compression.max(1e-9);
+                    let cp = &self.contact.params;
+                    let shear = cp.e / (2.0 * (1.0 + cp.nu));
+                    let f = crate::contact::creep::creep_coefficients(
+                        p.ellipse[0],
+                        p.ellipse[1],
+                        shear,
+                        cp.nu,
+                    );
+                    ke[(i, i)] += a1 * f[1] / self.speed;
+                    ke[(i + 1, i + 1)] += kh;
+                    ke[(i + 2, i + 2)] += kh * b0 * b0;
+                    ke[(i + 3, i + 3)] += a1 * f[0] * b0 * b0 / self.speed;
+                }
+            }
+        }
+        self.kinv = ke
+            .try_inverse()
+            .ok_or_else(|| Error::input("vehicle: the effective stiffness matrix is singular"))?;
+        Ok(())
+    }
+
+    /// Advance a trial state from the committed one to the end of the step, for the rail
+    /// states `rails` (one per wheel) at that time. Leaves the contact forces in
+    /// [`Self::contacts`]. `time` only names the step in errors.
+    pub fn trial(&mut self, rails: &[RailState; NWHEELS], time: f64) -> Result<()> {
+        let dt = self.dt;
+        let a0 = 1.0 / (BETA * dt * dt);
+        let a2 = 1.0 / (BETA * dt);
+        let a3 = 1.0 / (2.0 * BETA) - 1.0;
+        self.contacts = self.committed_contacts;
+        let mut u = self.u + self.v * dt + self.a * (0.5 * dt * dt);
+        let mut f = Vec31::zeros();
+        let mut last = f64::INFINITY;
+        for it in 0..MAX_ITER {
+            let acc = (u - self.u) * a0 - self.v * a2 - self.a * a3;
+            let vel = self.v + (self.a * (1.0 - GAMMA) + acc * GAMMA) * dt;
+            let speed = self.speed;
+            self.contact_forces(&u, &vel, speed, rails, &mut f, true);
+            let r = self.gravity + f - self.m.component_mul(&acc) - self.c * vel - self.k * u;
+            let du = self.kinv * r;
+            u += du;
+            last = du.amax();
+            if !last.is_finite() {
+                break;
+            }
+            if last < TOL {
+                self.iterations = it + 1;
+                self.ut = u;
+                self.at = (u - self.u) * a0 - self.v * a2 - self.a * a3;
+                self.vt = self.v + (self.a * (1.0 - GAMMA) + self.at * GAMMA) * dt;
+                self.contact_forces(&u, &self.vt.clone(), speed, rails, &mut f, true);
+                return Ok(());
+            }
+        }
+        let worst = (0..NDOF)
+            .max_by(|&i, &j| {
+                (u[i] - self.u[i])
+                    .abs()
+                    .total_cmp(&(u[j] - self.u[j]).abs())
+            })
+            .unwrap_or(0);
+        Err(Error::NoConvergence(format!(
+            "vehicle step at t = {time:.6} s did not converge in {MAX_ITER} iterations (last \
+             correction {last:e}, largest motion at DOF {worst}: {}); reduce dt",
+            dof_name(worst)
+        )))
+    }
+
+    /// Accept the trial state.
+    pub fn commit(&mut self) {
+        self.u = self.ut;
+        self.v = self.vt;
+        self.a = self.at;
+        self.committed_contacts = self.contacts;
+    }
+
+    /// Forget the trial state (the next [`Self::trial`] starts from the committed one).
+    pub fn revert(&mut self) {
+        self.ut = self.u;
+        self.vt = self.v;
+        self.at = self.a;
+        self.contacts = self.committed_contacts;
+    }
+}
+
+/// Name of vehicle DOF `i`, e.g. "wheelset 2 yaw".
+pub fn dof_name(i: usize) -> String {
+    const BODY: [&str; 5] = ["sway", "bounce", "roll", "pitch", "yaw"];
+    const WS: [&str; 4] = ["lateral", "vertical", "roll", "yaw"];
+    match i {
+        0..=4 => format!("car body {}", BODY[i]),
+        5..=9 => format!("front bogie {}", BODY[i - 5]),
+        10..=14 => format!("rear bogie {}", BODY[i - 10]),
+        _ => format!("wheelset {} {}", (i - 15) / 4 + 1, WS[(i - 15) % 4]),
+    }
+}

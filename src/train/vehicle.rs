@@ -1,0 +1,406 @@
+//! One railway vehicle of the paper's 31-DOF type: a car body and two bogies with 5 DOFs
+//! each (sway y, bounce z, roll, pitch, yaw) and four wheelsets with 4 DOFs each (y, z,
+//! roll, yaw), joined by linear primary and secondary springs and dampers in three
+//! directions on each side.
+//!
+//! DOF order: body 0..5, front bogie 5..10, rear bogie 10..15, wheelsets 1..4 (front to
+//! rear) 15..31; within a body `[y, z, roll, pitch, yaw]`, within a wheelset
+//! `[y, z, roll, yaw]`. Displacements are measured from the static position of each body's
+//! centre of gravity; rotations are small (roll about +x, pitch about +y, yaw about +z).
+//!
+//! The vehicle has no longitudinal DOFs (as in Zhai's model), so a longitudinal spring
+//! is deformed by yaw only: `Δx = −ψ·d_y` for an attachment `d_y` to the side of the
+//! centre. (Letting pitch times the attachment height deform it too would be equivalent to
+//! holding the bodies longitudinally, which the couplers and the wheels do not do.)
+
+use crate::{Error, Result};
+use nalgebra::{DMatrix, SMatrix};
+
+/// Number of DOFs of one vehicle.
+pub const NDOF: usize = 31;
+/// Number of wheelsets of one vehicle.
+pub const NWS: usize = 4;
+/// Standard gravity, m/s².
+pub const GRAVITY: f64 = 9.81;
+
+/// The parameters of a vehicle, all SI. Suspension values are per side (per axle box for
+/// the primary, per bogie side for the secondary), as in Zhai's and VTCM's notation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct VehicleParams {
+    /// Car-body mass, kg.
+    pub mc: f64,
+    /// Car-body roll inertia, kg m².
+    pub jcx: f64,
+    /// Car-body pitch inertia, kg m².
+    pub jcy: f64,
+    /// Car-body yaw inertia, kg m².
+    pub jcz: f64,
+    /// Bogie mass, kg.
+    pub mt: f64,
+    /// Bogie roll inertia, kg m².
+    pub jtx: f64,
+    /// Bogie pitch inertia, kg m².
+    pub jty: f64,
+    /// Bogie yaw inertia, kg m².
+    pub jtz: f64,
+    /// Wheelset mass, kg.
+    pub mw: f64,
+    /// Wheelset roll inertia, kg m².
+    pub jwx: f64,
+    /// Wheelset yaw inertia, kg m².
+    pub jwz: f64,
+    /// Primary spring stiffness per axle box: longitudinal, lateral, vertical, N/m.
+    pub kp: [f64; 3],
+    /// Primary damping per axle box: longitudinal, lateral, vertical, N s/m.
+    pub cp: [f64; 3],
+    /// Secondary spring stiffness per bogie side: longitudinal, lateral, vertical, N/m.
+    pub ks: [f64; 3],
+    /// Secondary damping per bogie side: longitudinal, lateral, vertical, N s/m.
+    pub cs: [f64; 3],
+    /// Half distance between bogie centres, m.
+    pub lc: f64,
+    /// Half wheelbase of a bogie, m.
+    pub lt: f64,
+    /// Half lateral span of the primary suspension, m.
+    pub dw: f64,
+    /// Half lateral span of the secondary suspension, m.
+    pub ds: f64,
+    /// Height of the car-body CG above the secondary suspension, m.
+    pub hcb: f64,
+    /// Height of the secondary suspension above the bogie CG, m (negative: below).
+    pub hbt: f64,
+    /// Height of the bogie CG above the wheelset centre (the primary acts at wheelset-centre
+    /// height), m.
+    pub htw: f64,
+    /// Nominal wheel rolling radius, m.
+    pub r0: f64,
+    /// Half distance between the nominal contact (tape) circles, m.
+    pub b0: f64,
+    /// Length over couplers, m.
+    pub length: f64,
+}
+
+/// A body's point Jacobian: rows x, y, z of the displacement of a point at offset
+/// `(dx, dy, dz)` from the CG, columns the body's DOFs. Small rotations θ = (φ, β, ψ):
+/// u = t + θ × d; the x row keeps only the yaw term (see the module note).
+fn body_point(dx: f64, dy: f64, dz: f64) -> SMatrix<f64, 3, 5> {
+    // columns: y, z, roll φ, pitch β, yaw ψ
+    SMatrix::<f64, 3, 5>::from_row_slice(&[
+        0.0, 0.0, 0.0, 0.0, -dy, // x: −ψ dy
+        1.0, 0.0, -dz, 0.0, dx, // y: ψ dx − φ dz
+        0.0, 1.0, dy, -dx, 0.0, // z: φ dy − β dx
+    ])
+}
+
+/// The same for a wheelset (columns y, z, roll, yaw), attachment at centre height.
+fn wheelset_point(dy: f64) -> SMatrix<f64, 3, 4> {
+    SMatrix::<f64, 3, 4>::from_row_slice(&[
+        0.0, 0.0, 0.0, -dy, //
+        1.0, 0.0, 0.0, 0.0, //
+        0.0, 1.0, dy, 0.0,
+    ])
+}
+
+/// The assembled linear vehicle: diagonal mass, damping and stiffness matrices.
+#[derive(Debug, Clone)]
+pub struct VehicleMatrices {
+    /// Mass (diagonal: every DOF is a CG translation or a rotation about principal axes).
+    pub m: [f64; NDOF],
+    /// Damping.
+    pub c: SMatrix<f64, NDOF, NDOF>,
+    /// Stiffness.
+    pub k: SMatrix<f64, NDOF, NDOF>,
+}
+
+/// First DOF of body `b` (0 car body, 1 front bogie, 2 rear bogie).
+pub fn body_dof(b: usize) -> usize {
+    5 * b
+}
+
+/// First DOF of wheelset `w` (0..4, front to rear).
+pub fn wheelset_dof(w: usize) -> usize {
+    15 + 4 * w
+}
+
+/// Longitudinal offset of wheelset `w` from the vehicle centre (+ towards the front).
+pub fn wheelset_x(p: &VehicleParams, w: usize) -> f64 {
+    let bogie = if w < 2 { p.lc } else { -p.lc };
+    let local = if w % 2 == 0 { p.lt } else { -p.lt };
+    bogie + local
+}
+
+impl VehicleParams {
+    /// Check that every parameter is physical; the message names the offending one.
+    pub fn validate(&self) -> Result<()> {
+        let positive = [
+            ("mc", self.mc),
+            ("jcx", self.jcx),
+            ("jcy", self.jcy),
+            ("jcz", self.jcz),
+            ("mt", self.mt),
+            ("jtx", self.jtx),
+            ("jty", self.jty),
+            ("jtz", self.jtz),
+            ("mw", self.mw),
+            ("jwx", self.jwx),
+            ("jwz", self.jwz),
+            ("lc", self.lc),
+            ("lt", self.lt),
+            ("dw", self.dw),
+            ("ds", self.ds),
+            ("r0", self.r0),
+            ("b0", self.b0),
+            ("length", self.length),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::input(format!(
+                    "vehicle: '{name}' must be > 0, got {v}"
+                )));
+            }
+        }
+        let dirs = ["x", "y", "z"];
+        for (name, arr) in [
+            ("kp", self.kp),
+            ("cp", self.cp),
+            ("ks", self.ks),
+            ("cs", self.cs),
+        ] {
+            for (d, v) in dirs.iter().zip(arr) {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(Error::input(format!(
+                        "vehicle: '{name}{d}' must be >= 0, got {v}"
+                    )));
+                }
+            }
+        }
+        for (name, v) in [("hcb", self.hcb), ("hbt", self.hbt), ("htw", self.htw)] {
+            if !v.is_finite() {
+                return Err(Error::input(format!(
+                    "vehicle: '{name}' must be finite, got {v}"
+                )));
+            }
+        }
+        if self.lt >= self.lc {
+            return Err(Error::input(format!(
+                "vehicle: half wheelbase lt = {} must be smaller than half bogie spacing lc = {}",
+                self.lt, self.lc
+            )));
+        }
+        if 2.0 * (self.lc + self.lt) >= self.length {
+            return Err(Error::input(format!(
+                "vehicle: the axles span {} m, more than the length over couplers {} m",
+                2.0 * (self.lc + self.lt),
+                self.length
+            )));
+        }
+        Ok(())
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.mc + 2.0 * self.mt + NWS as f64 * self.mw
+    }
+
+    /// Assemble M, C, K. Each spring–damper joins a point of one body to a point of
+    /// another; its contribution is `Σ_d k_d (J_a,d − J_b,d)ᵀ (J_a,d − J_b,d)` over the
+    /// three directions d, with J the point Jacobians above.
+    pub fn matrices(&self) -> VehicleMatrices {
+        let mut m = [0.0; NDOF];
+        m[0..5].copy_from_slice(&[self.mc, self.mc, self.jcx, self.jcy, self.jcz]);
+        for b in 1..3 {
+            let i = body_dof(b);
+            m[i..i + 5].copy_from_slice(&[self.mt, self.mt, self.jtx, self.jty, self.jtz]);
+        }
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            m[i..i + 4].copy_from_slice(&[self.mw, self.mw, self.jwx, self.jwz]);
+        }
+        let mut k = SMatrix::<f64, NDOF, NDOF>::zeros();
+        let mut c = SMatrix::<f64, NDOF, NDOF>::zeros();
+        let mut add = |ja: &[(usize, SMatrix<f64, 3, 1>)], kk: [f64; 3], cc: [f64; 3]| {
+            for d in 0..3 {
+                for &(ia, ref ca) in ja {
+                    for &(ib, ref cb) in ja {
+                        k[(ia, ib)] += kk[d] * ca[d] * cb[d];
+                        c[(ia, ib)] += cc[d] * ca[d] * cb[d];
+                    }
+                }
+            }
+        };
+        // Secondary: body point (±lc, ±ds, −hcb) to bogie point (0, ±ds, hbt).
+        for b in 1..3 {
+            let xb = if b == 1 { self.lc } else { -self.lc };
+            for side in [1.0, -1.0] {
+                let y = side * self.ds;
+                let jc = body_point(xb, y, -self.hcb);
+                let jt = body_point(0.0, y, self.hbt);
+                let mut cols = Vec::with_capacity(10);
+                for q in 0..5 {
+                    cols.push((body_dof(0) + q, jc.column(q).into_owned()));
+                    cols.push((body_dof(b) + q, -jt.column(q).into_owned()));
+                }
+                add(&cols, self.ks, self.cs);
+            }
+        }
+        // Primary: bogie point (±lt, ±dw, −htw) to wheelset point (0, ±dw, 0).
+        for w in 0..NWS {
+            let b = 1 + w / 2;
+            let xw = if w % 2 == 0 { self.lt } else { -self.lt };
+            for side in [1.0, -1.0] {
+                let y = side * self.dw;
+                let jt = body_point(xw, y, -self.htw);
+                let jw = wheelset_point(y);
+                let mut cols = Vec::with_capacity(9);
+                for q in 0..5 {
+                    cols.push((body_dof(b) + q, jt.column(q).into_owned()));
+                }
+                for q in 0..4 {
+                    cols.push((wheelset_dof(w) + q, -jw.column(q).into_owned()));
+                }
+                add(&cols, self.kp, self.cp);
+            }
+        }
+        VehicleMatrices { m, c, k }
+    }
+
+    /// Gravity load vector (−m g on every bounce DOF).
+    pub fn gravity(&self) -> [f64; NDOF] {
+        let mm = self.matrices().m;
+        let mut f = [0.0; NDOF];
+        for b in 0..3 {
+            f[body_dof(b) + 1] = -mm[body_dof(b) + 1] * GRAVITY;
+        }
+        for w in 0..NWS {
+            f[wheelset_dof(w) + 1] = -self.mw * GRAVITY;
+        }
+        f
+    }
+
+    /// Static wheel loads `[[left, right]; 4]` (N, front wheelset first) on a rigid track
+    /// with the wheelsets held: solve the body and bogie DOFs under gravity, then the
+    /// support reaction of each wheelset (vertical force and roll moment) is split between
+    /// its wheels at ±b0.
+    pub fn static_wheel_loads(&self) -> Result<[[f64; 2]; NWS]> {
+        let mats = self.matrices();
+        let f = self.gravity();
+        let kff = mats.k.fixed_view::<15, 15>(0, 0).into_owned();
+        let chol = kff.cholesky().ok_or_else(|| {
+            Error::input(
+                "vehicle: the car body and bogies are not held by the suspension (a stiffness \
+                 that holds some motion is zero), so no static position exists",
+            )
+        })?;
+        let ff = SMatrix::<f64, 15, 1>::from_column_slice(&f[0..15]);
+        let uf = chol.solve(&ff);
+        let ksf = mats.k.fixed_view::<16, 15>(15, 0).into_owned();
+        let spring = ksf * uf; // K_sf u_f: forces the wheelsets need to hold the suspension
+        let mut loads = [[0.0; 2]; NWS];
+        for (w, load) in loads.iter_mut().enumerate() {
+            let i = 4 * w;
+            // support force S = K_sf u_f − F_s (equilibrium of the held wheelset)
+            let fz = spring[i + 1] - f[wheelset_dof(w) + 1];
+            let mx = spring[i + 2] - f[wheelset_dof(w) + 2];
+            *load = [
+                fz / 2.0 + mx / (2.0 * self.b0),
+                fz / 2.0 - mx / (2.0 * self.b0),
+            ];
+        }
+        Ok(loads)
+    }
+
+    /// Natural frequencies (Hz, ascending) of the car body and bogies with the wheelsets
+    /// held, each labelled by its dominant motion (e.g. "body bounce", "bogie yaw").
+    pub fn frequencies(&self) -> Result<Vec<(f64, String)>> {
+        let mats = self.matrices();
+        let n = 15;
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                a[(i, j)] = mats.k[(i, j)] / (mats.m[i] * mats.m[j]).sqrt();
+            }
+        }
+        let eig = a.symmetric_eigen();
+        let names = ["sway", "bounce", "roll", "pitch", "yaw"];
+        let mut out = Vec::with_capacity(n);
+        for (j, &lam) in eig.eigenvalues.iter().enumerate() {
+            if lam <= 0.0 {
+                return Err(Error::input(
+                    "vehicle: a car-body or bogie motion is not held by the suspension \
+                     (zero stiffness), so it has no natural frequency",
+                ));
+            }
+            // mode shape in mass-normalised coordinates: the energy share of DOF i is v_i².
+            let v = eig.eigenvectors.column(j);
+            let mut share = [0.0; 10]; // body 5 motions, bogies (both) 5 motions
+            for i in 0..n {
+                let slot = if i < 5 { i } else { 5 + (i % 5) };
+                share[slot] += v[i] * v[i];
+            }
+            let (best, _) =
+                share.iter().enumerate().fold(
+                    (0, -1.0),
+                    |acc, (i, &s)| if s > acc.1 { (i, s) } else { acc },
+                );
+            let label = if best < 5 {
+                format!("body {}", names[best])
+            } else {
+                format!("bogie {}", names[best - 5])
+            };
+            out.push((lam.sqrt() / (2.0 * std::f64::consts::PI), label));
+        }
+        out.sort_by(|x, y| x.0.total_cmp(&y.0));
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A vehicle made of round numbers for the unit tests.
+    pub fn test_vehicle() -> VehicleParams {
+        VehicleParams {
+            mc: 40000.0,
+            jcx: 1.0e5,
+            jcy: 2.0e6,
+            jcz: 2.0e6,
+            mt: 3000.0,
+            jtx: 2000.0,
+            jty: 3000.0,
+            jtz: 3000.0,
+            mw: 1500.0,
+            jwx: 900.0,
+            jwz: 900.0,
+            kp: [1.0e7, 5.0e6, 1.0e6],
+            cp: [0.0, 0.0, 1.0e4],
+            ks: [2.0e5, 2.0e5, 4.0e5],
+            cs: [0.0, 5.0e4, 5.0e4],
+            lc: 9.0,
+            lt: 1.25,
+            dw: 1.0,
+            ds: 1.0,
+            hcb: 1.4,
+            hbt: -0.1,
+            htw: 0.15,
+            r0: 0.45,
+            b0: 0.7465,
+            length: 25.0,
+        }
+    }
+
+    #[test]
+    fn stiffness_is_symmetric_and_holds_rigid_translation_free_of_force() {
+        let m = test_vehicle().matrices();
+        assert!((m.k - m.k.transpose()).abs().max() < 1e-6);
+        // A rigid vertical translation of the whole vehicle stretches no spring.
+        let mut u = SMatrix::<f64, NDOF, 1>::zeros();
+        for b in 0..3 {
+            u[body_dof(b) + 1] = 1.0;
+        }
+        for w in 0..NWS {
+            u[wheelset_dof(w) + 1] = 1.0;
+        }
+        assert!((m.k * u).abs().max() < 1e-6);
+    }
+}
