@@ -20,6 +20,9 @@ use super::profile::{RailProfile, WheelProfile};
 use super::{ContactPatch, RailState, WheelContact};
 use crate::{Error, Result};
 
+/// Rolling radius (m), contact angle (rad) and contact-point lateral position (m).
+pub type PointGeometry = (f64, f64, f64);
+
 /// How the Hertz contact constant G is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum HertzConstant {
@@ -224,7 +227,7 @@ impl ContactModel {
             &mut c,
         );
         model.r_roll = c.patches[0].rolling_radius;
-        if !(model.r_roll > 0.0) {
+        if model.r_roll.is_nan() || model.r_roll <= 0.0 {
             return Err(Error::input(format!(
                 "contact: the tread of wheel '{}' does not touch rail '{}' when centred",
                 wheel.name, rail.name
@@ -501,8 +504,7 @@ impl ContactModel {
     }
 
     /// Contacts of both wheels (left, right) and the generalized forces they put on the
-    /// wheelset DOFs `[y, z, roll, yaw]`; `creep = false` keeps only the normal forces
-    /// (statics).
+    /// wheelset DOFs `[y, z, roll, yaw]`.
     pub fn wheelset(
         &self,
         q: &[f64; 4],
@@ -510,18 +512,10 @@ impl ContactModel {
         speed: f64,
         rails: &[RailState; 2],
         out: &mut [WheelContact; 2],
-        creep: bool,
     ) -> [f64; 4] {
         let mut gen = [0.0; 4];
         for (w, side) in [1.0, -1.0].into_iter().enumerate() {
             self.wheel(side, q, qd, speed, &rails[w], &mut out[w]);
-            if !creep {
-                for p in out[w].patches.iter_mut().filter(|p| p.active) {
-                    let n = p.normal_force;
-                    p.force = [0.0, n * p.normal[1], n * p.normal[2]];
-                    p.spin_moment = 0.0;
-                }
-            }
             for p in out[w].patches.iter().filter(|p| p.active) {
                 let rho = [
                     p.point[0],
@@ -556,7 +550,7 @@ impl ContactModel {
     /// with yaw `yaw`, find the height and roll at which both wheels touch (compression
     /// 1 µm), and return `(z, roll, [left, right])`, each wheel's
     /// `(rolling radius, contact angle, contact-point y)` of its most compressed patch.
-    pub fn geometry_at(&self, y: f64, yaw: f64) -> Result<(f64, f64, [(f64, f64, f64); 2])> {
+    pub fn geometry_at(&self, y: f64, yaw: f64) -> Result<(f64, f64, [PointGeometry; 2])> {
         let mut q = [y, 0.0, 0.0, yaw];
         let eps = 1.0e-6;
         for _ in 0..60 {

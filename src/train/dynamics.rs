@@ -57,11 +57,16 @@ pub struct VehicleDynamics {
     committed_contacts: [WheelContact; NWHEELS],
     /// Newton iterations of the last trial.
     pub iterations: usize,
+    /// How many times the iteration matrix was rebuilt because Newton converged slowly.
+    pub refactors: usize,
 }
 
-/// Displacements below this change are converged (m or rad).
-const TOL: f64 = 1.0e-11;
+/// A Newton correction below this is converged (m or rad): 1 nm against contact
+/// compressions of about 0.1 mm.
+const TOL: f64 = 1.0e-9;
 const MAX_ITER: usize = 60;
+/// Rebuild the iteration matrix at the current state after this many iterations.
+const REFACTOR_AFTER: usize = 12;
 
 impl VehicleDynamics {
     /// Set up `params` running at `speed` (m/s, > 0) with step `dt` on the contact model,
@@ -104,9 +109,11 @@ impl VehicleDynamics {
             contacts: [WheelContact::default(); NWHEELS],
             committed_contacts: [WheelContact::default(); NWHEELS],
             iterations: 0,
+            refactors: 0,
         };
         d.equilibrate(rails)?;
-        d.factor()?;
+        let (u, v) = (d.u, d.v);
+        d.factor_at(&u, &v, rails)?;
         Ok(d)
     }
 
@@ -123,7 +130,6 @@ impl VehicleDynamics {
         speed: f64,
         rails: &[RailState; NWHEELS],
         f: &mut Vec31,
-        creep: bool,
     ) {
         f.fill(0.0);
         for w in 0..NWS {
@@ -134,16 +140,17 @@ impl VehicleDynamics {
                 .try_into()
                 .expect("two wheels per wheelset");
             let r = [rails[2 * w], rails[2 * w + 1]];
-            // statics: normal forces only (no rolling, no creep)
-            let g = self.contact.wheelset(&q, &qd, speed, &r, pair, creep);
+            let g = self.contact.wheelset(&q, &qd, speed, &r, pair);
             for (k, gk) in g.iter().enumerate() {
                 f[i + k] = *gk;
             }
         }
     }
 
-    /// Static equilibrium under gravity on `rails` (normal contact forces only): Newton
-    /// with the suspension stiffness plus the Hertz stiffness at the static load.
+    /// Rolling equilibrium under gravity on `rails`: the DOF velocities are zero but the
+    /// wheels roll at the running speed, so the contact forces include the creep forces of
+    /// the contact geometry (spin, rolling-radius difference). Modified Newton with the
+    /// suspension stiffness plus the Hertz stiffness at the static load.
     fn equilibrate(&mut self, rails: &[RailState; NWHEELS]) -> Result<()> {
         let p0 = self.params.total_mass() * super::GRAVITY / NWHEELS as f64;
         let g = crate::contact::hertz::zhai_constant(
@@ -172,7 +179,7 @@ impl VehicleDynamics {
         let zero = Vec31::zeros();
         let mut res_norm = f64::INFINITY;
         for _ in 0..400 {
-            self.contact_forces(&u, &zero, self.speed, rails, &mut f, false);
+            self.contact_forces(&u, &zero, self.speed, rails, &mut f);
             let r = self.gravity + f - self.k * u;
             let du = kinv * r;
             u += du;
@@ -181,51 +188,52 @@ impl VehicleDynamics {
                 break;
             }
         }
-        if !(res_norm < 1e-9) {
+        if res_norm.is_nan() || res_norm >= 1e-9 {
             return Err(Error::NoConvergence(format!(
                 "vehicle: no static equilibrium on the rails (last correction {res_norm:e} m)"
             )));
         }
         self.u = u;
         self.ut = u;
-        // committed contact forces with creep (zero velocities) at the static state
-        let mut f = Vec31::zeros();
-        let v0 = Vec31::zeros();
-        self.contact_forces(&u, &v0, self.speed, rails, &mut f, true);
+        self.contact_forces(&u, &zero, self.speed, rails, &mut f);
         self.a = (self.gravity + f - self.k * u).component_div(&self.m);
         self.at = self.a;
         self.committed_contacts = self.contacts;
         Ok(())
     }
 
-    /// Effective matrix of the modified Newton iteration: K + a0 M + a1 C plus the Hertz
-    /// stiffness and the creep damping (f22/V laterally, f11 b0²/V in yaw) at the static
-    /// state, inverted once.
-    fn factor(&mut self) -> Result<()> {
+    /// Effective matrix of the modified Newton iteration, inverted: K + a0 M + a1 C plus
+    /// the tangent of the wheel–rail forces of each wheelset (stiffness −∂F/∂q and damping
+    /// −∂F/∂q̇, by central differences) at the state `(u, v)` on `rails`.
+    fn factor_at(&mut self, u: &Vec31, v: &Vec31, rails: &[RailState; NWHEELS]) -> Result<()> {
         let a0 = 1.0 / (BETA * self.dt * self.dt);
         let a1 = GAMMA / (BETA * self.dt);
         let mut ke = self.k + self.c * a1;
         for i in 0..NDOF {
             ke[(i, i)] += a0 * self.m[i];
         }
-        let b0 = self.params.b0;
+        let mut pair = [WheelContact::default(); 2];
         for w in 0..NWS {
             let i = wheelset_dof(w);
-            for wc in &self.contacts[2 * w..2 * w + 2] {
-                for p in wc.patches.iter().filter(|p| p.active) {
-                    let kh = 1.5 * p.normal_force / p.compression.max(1e-9);
-                    let cp = &self.contact.params;
-                    let shear = cp.e / (2.0 * (1.0 + cp.nu));
-                    let f = crate::contact::creep::creep_coefficients(
-                        p.ellipse[0],
-                        p.ellipse[1],
-                        shear,
-                        cp.nu,
-                    );
-                    ke[(i, i)] += a1 * f[1] / self.speed;
-                    ke[(i + 1, i + 1)] += kh;
-                    ke[(i + 2, i + 2)] += kh * b0 * b0;
-                    ke[(i + 3, i + 3)] += a1 * f[0] * b0 * b0 / self.speed;
+            let r = [rails[2 * w], rails[2 * w + 1]];
+            let q = [u[i], u[i + 1], u[i + 2], u[i + 3]];
+            let qd = [v[i], v[i + 1], v[i + 2], v[i + 3]];
+            pair.copy_from_slice(&self.contacts[2 * w..2 * w + 2]);
+            for j in 0..4 {
+                for (h, scale) in [(1.0e-7, 1.0), (1.0e-5, a1)] {
+                    let (mut qp, mut qm, mut dp, mut dm) = (q, q, qd, qd);
+                    if scale == 1.0 {
+                        qp[j] += h;
+                        qm[j] -= h;
+                    } else {
+                        dp[j] += h;
+                        dm[j] -= h;
+                    }
+                    let fp = self.contact.wheelset(&qp, &dp, self.speed, &r, &mut pair);
+                    let fm = self.contact.wheelset(&qm, &dm, self.speed, &r, &mut pair);
+                    for k in 0..4 {
+                        ke[(i + k, i + j)] -= scale * (fp[k] - fm[k]) / (2.0 * h);
+                    }
                 }
             }
         }
@@ -251,7 +259,7 @@ impl VehicleDynamics {
             let acc = (u - self.u) * a0 - self.v * a2 - self.a * a3;
             let vel = self.v + (self.a * (1.0 - GAMMA) + acc * GAMMA) * dt;
             let speed = self.speed;
-            self.contact_forces(&u, &vel, speed, rails, &mut f, true);
+            self.contact_forces(&u, &vel, speed, rails, &mut f);
             let r = self.gravity + f - self.m.component_mul(&acc) - self.c * vel - self.k * u;
             let du = self.kinv * r;
             u += du;
@@ -259,12 +267,21 @@ impl VehicleDynamics {
             if !last.is_finite() {
                 break;
             }
+            if it == REFACTOR_AFTER {
+                // converging slowly: the contact state has moved away from the tangent
+                let vel = self.v
+                    + (self.a * (1.0 - GAMMA)
+                        + ((u - self.u) * a0 - self.v * a2 - self.a * a3) * GAMMA)
+                        * dt;
+                self.factor_at(&u, &vel, rails)?;
+                self.refactors += 1;
+            }
             if last < TOL {
                 self.iterations = it + 1;
                 self.ut = u;
                 self.at = (u - self.u) * a0 - self.v * a2 - self.a * a3;
                 self.vt = self.v + (self.a * (1.0 - GAMMA) + self.at * GAMMA) * dt;
-                self.contact_forces(&u, &self.vt.clone(), speed, rails, &mut f, true);
+                self.contact_forces(&u, &self.vt.clone(), speed, rails, &mut f);
                 return Ok(());
             }
         }
@@ -280,6 +297,21 @@ impl VehicleDynamics {
              correction {last:e}, largest motion at DOF {worst}: {}); reduce dt",
             dof_name(worst)
         )))
+    }
+
+    /// Replace the committed state by displacements `u` and velocities `v` (e.g. an
+    /// initial disturbance), with the acceleration that the equations of motion give on
+    /// `rails`.
+    pub fn set_state(&mut self, u: &[f64; NDOF], v: &[f64; NDOF], rails: &[RailState; NWHEELS]) {
+        self.u = Vec31::from_column_slice(u);
+        self.v = Vec31::from_column_slice(v);
+        let (uu, vv) = (self.u, self.v);
+        let mut f = Vec31::zeros();
+        self.contacts = [WheelContact::default(); NWHEELS];
+        self.contact_forces(&uu, &vv, self.speed, rails, &mut f);
+        self.a = (self.gravity + f - self.c * vv - self.k * uu).component_div(&self.m);
+        self.committed_contacts = self.contacts;
+        self.revert();
     }
 
     /// Accept the trial state.

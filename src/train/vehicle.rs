@@ -125,7 +125,7 @@ pub fn wheelset_dof(w: usize) -> usize {
 /// Longitudinal offset of wheelset `w` from the vehicle centre (+ towards the front).
 pub fn wheelset_x(p: &VehicleParams, w: usize) -> f64 {
     let bogie = if w < 2 { p.lc } else { -p.lc };
-    let local = if w % 2 == 0 { p.lt } else { -p.lt };
+    let local = if w.is_multiple_of(2) { p.lt } else { -p.lt };
     bogie + local
 }
 
@@ -246,7 +246,11 @@ impl VehicleParams {
         // Primary: bogie point (±lt, ±dw, −htw) to wheelset point (0, ±dw, 0).
         for w in 0..NWS {
             let b = 1 + w / 2;
-            let xw = if w % 2 == 0 { self.lt } else { -self.lt };
+            let xw = if w.is_multiple_of(2) {
+                self.lt
+            } else {
+                -self.lt
+            };
             for side in [1.0, -1.0] {
                 let y = side * self.dw;
                 let jt = body_point(xw, y, -self.htw);

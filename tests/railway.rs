@@ -1,0 +1,276 @@
+//! Verification of the railway subsystem (issue 5). Every reference is computed here from
+//! its formula; tolerances are stated with each test.
+
+use stayrail::contact::hertz;
+use stayrail::contact::profile::{RailProfile, TreadKind, WheelProfile};
+use stayrail::contact::{ContactModel, ContactParams, RailState};
+use stayrail::track::irregularity::{welch, Irregularity, Spectrum};
+use stayrail::train::dynamics::{VehicleDynamics, NWHEELS};
+use stayrail::train::vehicle::wheelset_dof;
+use stayrail::train::{Train, VehicleParams, GRAVITY, NDOF};
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// A passenger-car-like vehicle in round numbers.
+fn car() -> VehicleParams {
+    VehicleParams {
+        mc: 34000.0,
+        jcx: 75060.0,
+        jcy: 2.277e6,
+        jcz: 2.086e6,
+        mt: 3000.0,
+        jtx: 2260.0,
+        jty: 2710.0,
+        jtz: 3160.0,
+        mw: 1400.0,
+        jwx: 915.0,
+        jwz: 915.0,
+        kp: [1.0e7, 5.0e6, 5.5e5],
+        cp: [0.0, 0.0, 6.0e3],
+        ks: [1.5e5, 1.5e5, 4.0e5],
+        cs: [0.0, 6.0e4, 8.0e4],
+        lc: 9.0,
+        lt: 1.2,
+        dw: 1.0,
+        ds: 1.0,
+        hcb: 1.415,
+        hbt: -0.081,
+        htw: 0.14,
+        r0: 0.4575,
+        b0: 0.7465,
+        length: 25.0,
+    }
+}
+
+#[test]
+fn static_wheel_loads_sum_to_the_train_weight() {
+    let mut wagon = car();
+    wagon.mc = 90000.0;
+    wagon.mt = 1516.0;
+    wagon.r0 = 0.42;
+    wagon.length = 13.0;
+    wagon.lc = 4.6;
+    wagon.lt = 0.915;
+    let vehicles = vec![car(), wagon.clone(), wagon];
+    let train = Train::new(vehicles.clone(), &[0.5, 0.5]).unwrap();
+    let loads = train.static_wheel_loads().unwrap();
+    let sum: f64 = loads.iter().map(|l| l[0] + l[1]).sum();
+    let weight: f64 = vehicles
+        .iter()
+        .map(|v| (v.mc + 2.0 * v.mt + 4.0 * v.mw) * GRAVITY)
+        .sum();
+    assert!((sum - weight).abs() / weight < 1e-9, "{sum} vs {weight}");
+    assert!((train.weight() - weight).abs() / weight < 1e-12);
+    // symmetric vehicles: every wheel carries an eighth of its vehicle's weight
+    for (i, l) in loads.iter().enumerate() {
+        let v = &vehicles[i / 4];
+        let p = (v.mc + 2.0 * v.mt + 4.0 * v.mw) * GRAVITY / 8.0;
+        for side in l {
+            assert!((side - p).abs() / p < 1e-9, "axle {i}: {side} vs {p}");
+        }
+    }
+    // axle positions: front axle at length/2 − lc − lt behind the front, gaps respected
+    let ax = train.axle_positions();
+    assert_eq!(ax.len(), 12);
+    assert!((ax[0] - (12.5 - 9.0 - 1.2)).abs() < 1e-12);
+    assert!((ax[4] - (25.0 + 0.5 + 6.5 - 4.6 - 0.915)).abs() < 1e-12);
+    assert!((train.length() - (25.0 + 0.5 + 13.0 + 0.5 + 13.0)).abs() < 1e-12);
+}
+
+#[test]
+fn stiff_primary_bounce_and_pitch_match_the_two_dof_formulas_within_1_percent() {
+    let mut v = car();
+    v.kp = [v.kp[0] * 1e4, v.kp[1] * 1e4, v.kp[2] * 1e4];
+    let f = v.frequencies().unwrap();
+    // body on four secondary springs (2 bogies × 2 sides), held bogies:
+    let bounce = (4.0 * v.ks[2] / v.mc).sqrt() / (2.0 * PI);
+    let pitch = (4.0 * v.ks[2] * v.lc * v.lc / v.jcy).sqrt() / (2.0 * PI);
+    let find = |label: &str| {
+        f.iter()
+            .find(|(_, l)| l == label)
+            .unwrap_or_else(|| panic!("no {label} in {f:?}"))
+            .0
+    };
+    let (fb, fp) = (find("body bounce"), find("body pitch"));
+    println!("bounce {fb:.4} Hz (formula {bounce:.4}); pitch {fp:.4} Hz (formula {pitch:.4})");
+    assert!((fb / bounce - 1.0).abs() < 0.01);
+    assert!((fp / pitch - 1.0).abs() < 0.01);
+    assert_eq!(f.len(), 15);
+    assert!(f.iter().any(|(_, l)| l == "bogie yaw"));
+}
+
+fn conical_model(lambda: f64, r0: f64, crown: f64) -> ContactModel {
+    let wheel = WheelProfile::conical(r0, lambda, 0.06).unwrap();
+    let hw = 0.6 * crown;
+    let rail = RailProfile::crown(crown, hw).unwrap();
+    let b0 = 0.7465;
+    let params = ContactParams {
+        cant: 0.0,
+        gauge: 2.0 * (b0 - hw),
+        r0,
+        b0,
+        ..ContactParams::default()
+    };
+    ContactModel::new(&wheel, &rail, params).unwrap()
+}
+
+#[test]
+fn conical_rolling_radius_difference_is_two_lambda_y() {
+    // λ small enough that the wheelset roll (which adds 2λ r0 φ, a relative λ r0 / b) is
+    // below the tolerance: λ = 0.01 → 0.6 %.
+    let lambda = 0.01;
+    let m = conical_model(lambda, 0.45, 0.02);
+    for y in [0.5e-3, 1e-3, 2e-3, 4e-3] {
+        let (_, roll, g) = m.geometry_at(y, 0.0).unwrap();
+        let dr = g[0].0 - g[1].0;
+        let expect = 2.0 * lambda * y;
+        println!("y {y}: Δr {dr:e} vs 2λy {expect:e}, roll {roll:e}");
+        assert!((dr / expect - 1.0).abs() < 0.01, "Δr {dr} vs {expect}");
+    }
+}
+
+fn free_wheelset_vehicle(r0: f64) -> VehicleParams {
+    let mut v = car();
+    // nearly free wheelsets: 1 kN/m longitudinally and laterally (zero would leave the
+    // car body and bogies free to sway and yaw together)
+    v.kp = [1.0e3, 1.0e3, v.kp[2]];
+    v.cp = [0.0, 0.0, v.cp[2]];
+    v.r0 = r0;
+    v
+}
+
+#[test]
+fn free_wheelset_kinematic_wavelength_matches_klingel_within_2_percent() {
+    // λ = 0.02: the roll effect left out of Klingel's formula is λ r0 / (2b) = 0.6 %.
+    let (lambda, r0, crown) = (0.02, 0.45, 0.02);
+    let model = Arc::new(conical_model(lambda, r0, crown));
+    let speed = 3.0;
+    let dt = 2e-3;
+    let rails = [RailState::default(); NWHEELS];
+    let mut d = VehicleDynamics::new(free_wheelset_vehicle(r0), model, speed, dt, &rails)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mut u = [0.0; NDOF];
+    u.copy_from_slice(d.u.as_slice());
+    let i = wheelset_dof(0);
+    u[i] = 3e-3;
+    d.set_state(&u, &[0.0; NDOF], &rails);
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    let steps = (150.0 / speed / dt) as usize;
+    for n in 1..=steps {
+        d.trial(&rails, n as f64 * dt).unwrap();
+        d.commit();
+        xs.push(n as f64 * dt * speed);
+        ys.push(d.u[i]);
+    }
+    // upward zero crossings
+    let mut cross = Vec::new();
+    for k in 1..ys.len() {
+        if ys[k - 1] < 0.0 && ys[k] >= 0.0 {
+            cross.push(xs[k - 1] + (xs[k] - xs[k - 1]) * (-ys[k - 1]) / (ys[k] - ys[k - 1]));
+        }
+    }
+    assert!(cross.len() >= 3, "no oscillation: {cross:?}");
+    let wl = (cross[cross.len() - 1] - cross[0]) / (cross.len() - 1) as f64;
+    // Klingel with the actual contact: on a crown of radius R the cone touches where the
+    // crown slope equals the cone's, t = R λ/√(1+λ²) inside the crown top.
+    let t = crown * lambda / (1.0 + lambda * lambda).sqrt();
+    let (r, b) = (r0 + lambda * t, 0.7465 - t);
+    let klingel = 2.0 * PI * (r * b / lambda).sqrt();
+    println!(
+        "wavelength {wl:.3} m, Klingel {klingel:.3} m over {} cycles",
+        cross.len() - 1
+    );
+    assert!((wl / klingel - 1.0).abs() < 0.02);
+}
+
+#[test]
+fn static_compression_follows_hertz() {
+    let model = Arc::new(conical_model(0.05, 0.4575, 0.3));
+    let rails = [RailState::default(); NWHEELS];
+    let v = car();
+    let d = VehicleDynamics::new(v.clone(), model, 30.0, 5e-4, &rails).unwrap();
+    let weight = v.total_mass() * GRAVITY;
+    let mut vertical = 0.0;
+    for c in &d.contacts {
+        let p = &c.patches[0];
+        assert!(p.active);
+        let g = hertz::zhai_constant(TreadKind::Conical, p.rolling_radius);
+        let expect = g * p.normal_force.powf(2.0 / 3.0);
+        assert!((p.compression / expect - 1.0).abs() < 1e-9);
+        vertical += c.vertical();
+    }
+    assert!(
+        (vertical / weight - 1.0).abs() < 1e-9,
+        "{vertical} vs {weight}: {:?}",
+        d.contacts[0]
+    );
+}
+
+#[test]
+fn fra5_band_rms_matches_the_psd_integral_within_3_percent() {
+    let band = [0.024, 0.333];
+    // reference: ∫ S df over the band by Simpson's rule, from the FRA formula itself
+    let integral = |c: usize| {
+        let n = 20000;
+        let h = (band[1] - band[0]) / n as f64;
+        let mut s = 0.0;
+        for i in 0..=n {
+            let f = band[0] + i as f64 * h;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            s += w * Spectrum::Fra(5).psd(c, f);
+        }
+        (s * h / 3.0).sqrt()
+    };
+    let (ref_v, ref_a) = (integral(0), integral(1));
+    // the units check of the reference pack: 5.078 mm profile, 3.062 mm alignment
+    assert!((ref_v * 1e3 - 5.07784).abs() < 1e-3 && (ref_a * 1e3 - 3.06242).abs() < 1e-3);
+    let mut rms = [0.0; 2];
+    for seed in 0..10 {
+        let irr = Irregularity::generate(
+            Spectrum::Fra(5),
+            seed,
+            3000.0,
+            [1.0 / band[1], 1.0 / band[0]],
+        )
+        .unwrap();
+        for (r, v) in rms.iter_mut().zip(&irr.values) {
+            *r += (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt() / 10.0;
+        }
+    }
+    println!(
+        "band RMS profile {:.4} mm (PSD {:.4}), alignment {:.4} mm (PSD {:.4})",
+        rms[0] * 1e3,
+        ref_v * 1e3,
+        rms[1] * 1e3,
+        ref_a * 1e3
+    );
+    assert!((rms[0] / ref_v - 1.0).abs() < 0.03);
+    assert!((rms[1] / ref_a - 1.0).abs() < 0.03);
+}
+
+#[test]
+fn welch_psd_of_a_long_sample_lies_within_factor_1_5_of_the_target() {
+    let irr = Irregularity::generate(Spectrum::Fra(5), 11, 40000.0, [1.0, 150.0]).unwrap();
+    for c in 0..4 {
+        let nseg = (200.0 / irr.dx) as usize;
+        let (f, s) = welch(&irr.values[c], irr.dx, nseg).unwrap();
+        let mut worst: f64 = 1.0;
+        for (fk, sk) in f.iter().zip(&s) {
+            if (0.024..=0.333).contains(fk) {
+                let ratio = sk / Spectrum::Fra(5).psd(c, *fk);
+                if (ratio.ln()).abs() > worst.ln().abs() {
+                    worst = ratio;
+                }
+            }
+        }
+        println!("component {c}: worst Welch/target ratio {worst:.3}");
+        assert!(worst < 1.5 && worst > 1.0 / 1.5);
+    }
+}
