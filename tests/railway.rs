@@ -274,3 +274,110 @@ fn welch_psd_of_a_long_sample_lies_within_factor_1_5_of_the_target() {
         assert!(worst < 1.5 && worst > 1.0 / 1.5);
     }
 }
+
+fn worn_model() -> Arc<ContactModel> {
+    let wheel = WheelProfile::worn(0.4575).unwrap();
+    let rail = RailProfile::chn60().unwrap();
+    let params = ContactParams {
+        r0: 0.4575,
+        ..ContactParams::default()
+    };
+    Arc::new(ContactModel::new(&wheel, &rail, params).unwrap())
+}
+
+#[test]
+fn perfect_track_runs_without_drift() {
+    // Every DOF's acceleration stays below 1e-6 m/s² (rad/s²) for 2 s at 30 m/s, for a
+    // worn wheel on a canted 60 kg/m rail and for a conical wheel.
+    for model in [worn_model(), Arc::new(conical_model(0.05, 0.4575, 0.3))] {
+        let rails = [RailState::default(); NWHEELS];
+        let mut d = VehicleDynamics::new(car(), model, 30.0, 5e-4, &rails).unwrap();
+        let mut worst: f64 = d.a.amax();
+        for n in 1..=4000 {
+            d.trial(&rails, n as f64 * 5e-4).unwrap();
+            d.commit();
+            worst = worst.max(d.a.amax());
+        }
+        println!("largest acceleration on a perfect track: {worst:e}");
+        assert!(worst < 1e-6);
+    }
+}
+
+#[test]
+fn cosine_dip_wheel_force_converges_as_dt_halves() {
+    // A 1 mm deep, 1 m long cosine dip at 20 m/s. On a rigid track the wheelset bounces on
+    // the Hertz springs at about 230 Hz with no damping, so the comparison is over the dip
+    // passage (0.1 s from the dip) with steps that resolve that mode. Newmark's average
+    // acceleration is second order: the error against the finest run must fall by well
+    // over 2.5 when dt halves (5 expected: (16 − 1)/(4 − 1)).
+    use stayrail::train::run::{run, RunOptions};
+    let train = Train::new(vec![car()], &[]).unwrap();
+    let dip = Arc::new(Irregularity::cosine_dip(60.0, 30.0, 1.0, 1.0e-3).unwrap());
+    let first_axle = train.axle_positions()[0];
+    let histories: Vec<Vec<f32>> = [2e-4, 1e-4, 5e-5]
+        .iter()
+        .map(|&dt| {
+            let opts = RunOptions {
+                speed: 20.0,
+                distance: 30.0 - (train.length() - first_axle) + 2.0,
+                dt,
+                irregularity: Some(dip.clone()),
+                contact: worn_model(),
+                lead_in: 0.0,
+                record_dt: 2e-4,
+            };
+            run(&train, &opts).unwrap().p[0].clone()
+        })
+        .collect();
+    let diff = |a: &[f32], b: &[f32]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs() as f64)
+            .fold(0.0, f64::max)
+    };
+    let e1 = diff(&histories[0], &histories[2]);
+    let e2 = diff(&histories[1], &histories[2]);
+    let peak = histories[2].iter().cloned().fold(0.0f32, f32::max);
+    println!(
+        "dip: peak P {peak:.0} N, |P(2e-4) − P(5e-5)| {e1:.1} N, |P(1e-4) − P(5e-5)| {e2:.1} N"
+    );
+    assert!(e2 < e1 / 2.5, "no convergence: {e1} then {e2}");
+    assert!(
+        peak as f64 > 1.05 * v_static(&car()),
+        "the dip must load the wheel"
+    );
+}
+
+fn v_static(v: &VehicleParams) -> f64 {
+    v.total_mass() * GRAVITY / 8.0
+}
+
+/// Benchmark (not a timed assertion): microseconds per vehicle per step for a train of
+/// 31 vehicles on an FRA class 5 track. Run with
+/// `cargo test --release --test railway bench -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn bench_31_vehicles() {
+    use stayrail::train::run::{run, RunOptions};
+    let vehicles = vec![car(); 31];
+    let train = Train::new(vehicles, &vec![0.0; 30]).unwrap();
+    let irr = Arc::new(Irregularity::generate(Spectrum::Fra(5), 1, 1000.0, [1.0, 150.0]).unwrap());
+    let opts = RunOptions {
+        speed: 33.3,
+        distance: 50.0,
+        dt: 5e-4,
+        irregularity: Some(irr),
+        contact: worn_model(),
+        lead_in: 10.0,
+        record_dt: 5e-3,
+    };
+    let t0 = std::time::Instant::now();
+    let r = run(&train, &opts).unwrap();
+    let el = t0.elapsed().as_secs_f64();
+    let per = el * 1e6 / (r.steps as f64 * 31.0);
+    println!(
+        "31 vehicles, {} steps: {el:.2} s, {per:.1} µs per vehicle per step, {:.2} Newton iterations per vehicle-step",
+        r.steps,
+        r.iterations as f64 / (r.steps as f64 * 31.0)
+    );
+}

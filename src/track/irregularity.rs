@@ -171,8 +171,8 @@ impl Spectrum {
 /// A sample of the four irregularity components on a grid.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Irregularity {
-    /// The spectrum sampled.
-    pub spectrum: Spectrum,
+    /// The spectrum sampled (`None` for a deterministic shape such as a cosine dip).
+    pub spectrum: Option<Spectrum>,
     /// Seed of the phases.
     pub seed: u64,
     /// Sample length, m (x from 0).
@@ -291,13 +291,52 @@ impl Irregularity {
             ([a.0, b.0, c.0, d.0], [a.1, b.1, c.1, d.1])
         };
         Ok(Irregularity {
-            spectrum,
+            spectrum: Some(spectrum),
             seed,
             length,
             wavelengths,
             dx,
             values,
             slopes,
+        })
+    }
+
+    /// A single vertical cosine dip of `depth` (m, > 0 lowers both rails) and `dip_length`
+    /// (m) starting at `start`, on a perfect track of `length`:
+    /// z = −(depth/2)(1 − cos(2π(x − start)/dip_length)) on the dip.
+    pub fn cosine_dip(length: f64, start: f64, dip_length: f64, depth: f64) -> Result<Self> {
+        if !(length > 0.0
+            && dip_length > 0.0
+            && start >= 0.0
+            && start + dip_length <= length
+            && depth.is_finite())
+        {
+            return Err(Error::input(format!(
+                "cosine dip: need 0 <= start, start + dip length <= length, dip length > 0; got \
+                 start {start}, dip length {dip_length}, length {length}"
+            )));
+        }
+        let dx = (dip_length / 200.0).min(0.05);
+        let n = (length / dx).ceil() as usize + 1;
+        let k = 2.0 * PI / dip_length;
+        let mut v = vec![0.0; n];
+        let mut s = vec![0.0; n];
+        for i in 0..n {
+            let x = i as f64 * dx - start;
+            if (0.0..=dip_length).contains(&x) {
+                v[i] = -0.5 * depth * (1.0 - (k * x).cos());
+                s[i] = -0.5 * depth * k * (k * x).sin();
+            }
+        }
+        let zeros = vec![0.0; n];
+        Ok(Irregularity {
+            spectrum: None,
+            seed: 0,
+            length: (n - 1) as f64 * dx,
+            wavelengths: [dip_length, dip_length],
+            dx,
+            values: [v, zeros.clone(), zeros.clone(), zeros.clone()],
+            slopes: [s, zeros.clone(), zeros.clone(), zeros],
         })
     }
 
@@ -360,7 +399,7 @@ impl Irregularity {
     /// Grid values of the component named in [`Spectrum::components`] (for the main-line
     /// fit, the rails), m.
     pub fn series(&self, c: usize) -> Vec<f64> {
-        if self.spectrum != Spectrum::ChinaMainLine {
+        if self.spectrum != Some(Spectrum::ChinaMainLine) {
             return self.values[c].clone();
         }
         let (mean, diff, sign) = match c {

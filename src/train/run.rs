@@ -1,1 +1,302 @@
+//! A train running on a rigid track with irregularities: every vehicle integrated by
+//! Newmark-beta with the irregularity as the rail state under each wheel, and the results
+//! of a running-safety and ride assessment.
 
+use super::dynamics::{VehicleDynamics, NWHEELS};
+use super::vehicle::NWS;
+use super::Train;
+use crate::contact::{ContactModel, RailState};
+use crate::track::irregularity::Irregularity;
+use crate::{Error, Result};
+use rustfft::num_complex::Complex;
+use rustfft::FftPlanner;
+use std::sync::Arc;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Distance travelled by the train, m.
+    pub distance: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// The track irregularity (`None`: a perfect track).
+    pub irregularity: Option<Arc<Irregularity>>,
+    /// Wheel–rail contact.
+    pub contact: Arc<ContactModel>,
+    /// Distance over which the irregularity is faded in from the start (smoothly), m.
+    pub lead_in: f64,
+    /// Interval between recorded samples, s (a multiple of dt is used).
+    pub record_dt: f64,
+}
+
+/// Peak values over the whole run (every step, not only recorded ones).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Peaks {
+    /// max |Q|/P over all wheels.
+    pub q_over_p: f64,
+    /// max (P_static − P)/P_static.
+    pub unloading: f64,
+    /// max |H| over wheelsets, N.
+    pub wheelset_lateral: f64,
+    /// max |a_z| of the car bodies, m/s².
+    pub body_vertical: f64,
+    /// max |a_y| of the car bodies, m/s².
+    pub body_lateral: f64,
+}
+
+/// Recorded histories of a run.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Time of each record, s.
+    pub time: Vec<f64>,
+    /// Position of the train's front at each record, m.
+    pub front: Vec<f64>,
+    /// Vertical force P on each wheel (N, train wheel order: axle 0 left, right, …).
+    pub p: Vec<Vec<f32>>,
+    /// Lateral force Q on each wheel (N, +y on the wheel).
+    pub q: Vec<Vec<f32>>,
+    /// Static wheel loads (at the start), N.
+    pub p_static: Vec<f64>,
+    /// Car-body CG vertical acceleration of each vehicle, m/s².
+    pub az: Vec<Vec<f32>>,
+    /// Car-body CG lateral acceleration of each vehicle, m/s².
+    pub ay: Vec<Vec<f32>>,
+    /// Peaks over all steps.
+    pub peaks: Peaks,
+    /// Steps integrated.
+    pub steps: usize,
+    /// Newton iterations in total.
+    pub iterations: usize,
+    /// Time of the end of the lead-in, s (ride indices use the signal after it).
+    pub lead_in_time: f64,
+}
+
+/// Smooth fade-in 3τ² − 2τ³ of the irregularity over the lead-in, and its time rate.
+fn fade(travelled: f64, lead_in: f64, speed: f64) -> (f64, f64) {
+    if lead_in <= 0.0 || travelled >= lead_in {
+        return (1.0, 0.0);
+    }
+    let t = (travelled / lead_in).max(0.0);
+    (
+        t * t * (3.0 - 2.0 * t),
+        6.0 * t * (1.0 - t) * speed / lead_in,
+    )
+}
+
+/// Rail states under the wheels of one vehicle whose wheelsets are at `xs`.
+fn rails_at(
+    irr: Option<&Irregularity>,
+    xs: &[f64; NWS],
+    speed: f64,
+    w: (f64, f64),
+    out: &mut [RailState; NWHEELS],
+) -> Result<()> {
+    let Some(irr) = irr else {
+        *out = [RailState::default(); NWHEELS];
+        return Ok(());
+    };
+    for (k, &x) in xs.iter().enumerate() {
+        for (j, side) in [1.0, -1.0].into_iter().enumerate() {
+            let (val, slope) = irr.rail(x, side).ok_or_else(|| {
+                Error::input(format!(
+                    "run: a wheel reaches x = {x:.2} m, beyond the irregularity sample [0, {}] m; \
+                     generate a longer one",
+                    irr.length
+                ))
+            })?;
+            out[2 * k + j] = RailState {
+                y: w.0 * val[0],
+                z: w.0 * val[1],
+                roll: 0.0,
+                vy: w.0 * slope[0] * speed + w.1 * val[0],
+                vz: w.0 * slope[1] * speed + w.1 * val[1],
+                vroll: 0.0,
+            };
+        }
+    }
+    Ok(())
+}
+
+/// Run `train` as `opts` says. The train starts with its rear coupler at x = 0 (so every
+/// wheel is on the irregularity sample), in rolling equilibrium on a perfect track; the
+/// irregularity fades in over `lead_in`.
+pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
+    let (v, dt) = (opts.speed, opts.dt);
+    if !(opts.distance > 0.0 && opts.distance.is_finite()) {
+        return Err(Error::input(format!(
+            "run: distance must be > 0 m, got {}",
+            opts.distance
+        )));
+    }
+    if !(opts.record_dt > 0.0 && opts.lead_in >= 0.0) {
+        return Err(Error::input("run: record_dt must be > 0 and lead_in >= 0"));
+    }
+    let start = train.length();
+    if let Some(irr) = &opts.irregularity {
+        if start + opts.distance > irr.length {
+            return Err(Error::input(format!(
+                "run: the train front ends at x = {} m (train length {} m + distance {} m), \
+                 beyond the irregularity sample of {} m",
+                start + opts.distance,
+                start,
+                opts.distance,
+                irr.length
+            )));
+        }
+    }
+    let axles = train.axle_positions();
+    let zero = [RailState::default(); NWHEELS];
+    let mut vehicles = Vec::with_capacity(train.vehicles.len());
+    for (i, p) in train.vehicles.iter().enumerate() {
+        let d = VehicleDynamics::new(p.clone(), opts.contact.clone(), v, dt, &zero)
+            .map_err(|e| Error::input(format!("run: vehicle {i}: {e}")))?;
+        vehicles.push(d);
+    }
+    let nveh = vehicles.len();
+    let nw = NWHEELS * nveh;
+    let p_static: Vec<f64> = vehicles
+        .iter()
+        .flat_map(|d| d.contacts.iter().map(|c| c.vertical()))
+        .collect();
+    let steps = (opts.distance / (v * dt)).ceil() as usize;
+    let every = ((opts.record_dt / dt).round() as usize).max(1);
+    let nrec = steps / every + 1;
+    let mut res = RunResult {
+        time: Vec::with_capacity(nrec),
+        front: Vec::with_capacity(nrec),
+        p: vec![Vec::with_capacity(nrec); nw],
+        q: vec![Vec::with_capacity(nrec); nw],
+        p_static,
+        az: vec![Vec::with_capacity(nrec); nveh],
+        ay: vec![Vec::with_capacity(nrec); nveh],
+        peaks: Peaks::default(),
+        steps,
+        iterations: 0,
+        lead_in_time: opts.lead_in / v,
+    };
+    let mut rails = [RailState::default(); NWHEELS];
+    let record = |res: &mut RunResult, vehicles: &[VehicleDynamics], t: f64| {
+        res.time.push(t);
+        res.front.push(start + v * t);
+        for (i, d) in vehicles.iter().enumerate() {
+            for (j, c) in d.contacts.iter().enumerate() {
+                res.p[NWHEELS * i + j].push(c.vertical() as f32);
+                res.q[NWHEELS * i + j].push(c.lateral() as f32);
+            }
+            res.az[i].push(d.a[1] as f32);
+            res.ay[i].push(d.a[0] as f32);
+        }
+    };
+    record(&mut res, &vehicles, 0.0);
+    for n in 1..=steps {
+        let t = n as f64 * dt;
+        let front = start + v * t;
+        let w = fade(v * t, opts.lead_in, v);
+        for (i, d) in vehicles.iter_mut().enumerate() {
+            let mut xs = [0.0; NWS];
+            for (k, x) in xs.iter_mut().enumerate() {
+                *x = front - axles[NWS * i + k];
+            }
+            rails_at(opts.irregularity.as_deref(), &xs, v, w, &mut rails)?;
+            d.trial(&rails, t)
+                .map_err(|e| Error::NoConvergence(format!("run: vehicle {i}: {e}")))?;
+            d.commit();
+            res.iterations += d.iterations;
+            let pk = &mut res.peaks;
+            for (j, c) in d.contacts.iter().enumerate() {
+                let (p, q) = (c.vertical(), c.lateral());
+                let ps = res.p_static[NWHEELS * i + j];
+                if p > 0.0 {
+                    pk.q_over_p = pk.q_over_p.max(q.abs() / p);
+                }
+                pk.unloading = pk.unloading.max((ps - p) / ps);
+            }
+            for k in 0..NWS {
+                let h = d.contacts[2 * k].lateral() + d.contacts[2 * k + 1].lateral();
+                pk.wheelset_lateral = pk.wheelset_lateral.max(h.abs());
+            }
+            pk.body_vertical = pk.body_vertical.max(d.a[1].abs());
+            pk.body_lateral = pk.body_lateral.max(d.a[0].abs());
+        }
+        if n % every == 0 {
+            record(&mut res, &vehicles, t);
+        }
+    }
+    Ok(res)
+}
+
+/// Sperling's frequency weighting F(f) of GB/T 5599-2019 Annex E (vertical or lateral).
+fn sperling_weight(f: f64, vertical: bool) -> f64 {
+    if vertical {
+        if f < 5.9 {
+            0.325 * f * f
+        } else if f < 20.0 {
+            400.0 / (f * f)
+        } else {
+            1.0
+        }
+    } else if f < 5.4 {
+        0.8 * f * f
+    } else if f < 26.0 {
+        650.0 / (f * f)
+    } else {
+        1.0
+    }
+}
+
+/// Sperling index of an acceleration signal (m/s², sampled every `dt` s): for each 5 s
+/// window (or the whole signal if shorter), the harmonic amplitudes A_i of its DFT between
+/// 0.5 and 40 Hz give W_i = 3.57 [(A_i³/f_i) F(f_i)]^(1/10) and W = (Σ W_i¹⁰)^(1/10)
+/// (GB/T 5599-2019 Annex E); the largest window value is returned.
+pub fn sperling(acc: &[f32], dt: f64, vertical: bool) -> Result<f64> {
+    let win = ((5.0 / dt).round() as usize).min(acc.len());
+    if win < 16 || dt > 1.0 / 80.0 {
+        return Err(Error::input(format!(
+            "sperling: needs at least 16 samples at 80 Hz or more (got {} samples every {dt} s)",
+            acc.len()
+        )));
+    }
+    let fft = FftPlanner::new().plan_fft_forward(win);
+    let mut buf = vec![Complex::new(0.0, 0.0); win];
+    let mut best: f64 = 0.0;
+    let mut start = 0;
+    while start + win <= acc.len() {
+        let seg = &acc[start..start + win];
+        let mean = seg.iter().map(|&x| x as f64).sum::<f64>() / win as f64;
+        for (b, &x) in buf.iter_mut().zip(seg) {
+            *b = Complex::new(x as f64 - mean, 0.0);
+        }
+        fft.process(&mut buf);
+        let mut sum = 0.0;
+        for (k, b) in buf.iter().enumerate().take(win / 2).skip(1) {
+            let f = k as f64 / (win as f64 * dt);
+            if (0.5..=40.0).contains(&f) {
+                let a = 2.0 * b.norm() / win as f64;
+                // W_i¹⁰ = 3.57¹⁰ (A³/f) F(f)
+                sum += 3.57f64.powi(10) * a * a * a / f * sperling_weight(f, vertical);
+            }
+        }
+        best = best.max(sum.powf(0.1));
+        start += win;
+    }
+    Ok(best)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sperling_of_one_harmonic_is_its_formula() {
+        // 2 Hz vertical, amplitude 0.5 m/s², 10 s at 200 Hz: W = 3.57 (A³ F / f)^0.1
+        let dt = 0.005;
+        let sig: Vec<f32> = (0..2000)
+            .map(|i| (0.5 * (2.0 * std::f64::consts::PI * 2.0 * i as f64 * dt).sin()) as f32)
+            .collect();
+        let w = sperling(&sig, dt, true).unwrap();
+        let expect = 3.57 * (0.125f64 * 0.325 * 4.0 / 2.0).powf(0.1);
+        assert!((w - expect).abs() < 1e-3, "{w} vs {expect}");
+    }
+}
