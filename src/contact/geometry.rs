@@ -23,6 +23,9 @@ use crate::{Error, Result};
 /// Rolling radius (m), contact angle (rad) and contact-point lateral position (m).
 pub type PointGeometry = (f64, f64, f64);
 
+/// Stride of the coarse scan for a second valley of the gap along a trace line.
+const COARSE: usize = 8;
+
 /// How the Hertz contact constant G is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum HertzConstant {
@@ -209,6 +212,7 @@ impl ContactModel {
         // z_ref: the gap of the centred wheelset, so that z = 0 means just touching.
         let hit = model
             .search(1.0, &[0.0; 4], &RailState::default(), model.split, n)
+            .filter(|h| Self::interior(h, model.split, n))
             .ok_or_else(|| {
                 Error::input(format!(
                     "contact: wheel '{}' does not lie over rail '{}' when centred (gauge {} m, \
@@ -298,7 +302,8 @@ impl ContactModel {
 
     /// Smallest gap over wheel points `lo..hi`, walking downhill from `start` (the last
     /// contact point): the gap along a region's trace line has one minimum. Falls back to
-    /// a full search when the start is off the rail.
+    /// a full search when the start is off the rail. The minimum may lie on the region's
+    /// edge (see [`Self::interior`]).
     #[allow(clippy::too_many_arguments)]
     fn search_from(
         &self,
@@ -313,37 +318,60 @@ impl ContactModel {
             self.trace(side, q, rail, self.ws[i], self.wr[i], self.wd[i])
                 .map(|t| t.1)
         };
+        let walk = |i0: usize, g0: f64| {
+            let mut best = Hit { i: i0, gap: g0 };
+            for dir in [1isize, -1] {
+                let mut i = i0 as isize;
+                loop {
+                    let j = i + dir;
+                    if j < lo as isize || j >= hi as isize {
+                        break;
+                    }
+                    match g(j as usize) {
+                        Some(gj) if gj < best.gap => {
+                            best = Hit {
+                                i: j as usize,
+                                gap: gj,
+                            };
+                            i = j;
+                        }
+                        _ => break,
+                    }
+                }
+                if best.i != i0 {
+                    break;
+                }
+            }
+            best
+        };
         let i0 = start.clamp(lo + 1, hi - 2);
         let Some(g0) = g(i0) else {
             return self.search(side, q, rail, lo, hi);
         };
-        let mut best = Hit { i: i0, gap: g0 };
-        for dir in [1isize, -1] {
-            let mut i = i0 as isize;
-            loop {
-                let j = i + dir;
-                if j < lo as isize || j >= hi as isize {
-                    break;
-                }
-                match g(j as usize) {
-                    Some(gj) if gj < best.gap => {
-                        best = Hit {
-                            i: j as usize,
-                            gap: gj,
-                        };
-                        i = j;
+        let mut best = walk(i0, g0);
+        // a worn profile can have a second, lower valley: scan coarsely for one
+        let mut i = lo;
+        while i < hi {
+            if let Some(gi) = g(i) {
+                if gi < best.gap {
+                    let other = walk(i, gi);
+                    if other.gap < best.gap {
+                        best = other;
                     }
-                    _ => break,
                 }
             }
-            if best.i != i0 {
-                break;
-            }
+            i += COARSE;
         }
-        Some(best).filter(|b| b.i > lo && b.i + 1 < hi)
+        Some(best)
     }
 
-    /// Smallest gap over wheel points `lo..hi`, if it is an interior minimum.
+    /// Is `hit` inside `lo..hi`? A minimum on a region's edge belongs to the neighbouring
+    /// region (or to none) and is not a contact of this one.
+    fn interior(hit: &Hit, lo: usize, hi: usize) -> bool {
+        hit.i > lo && hit.i + 1 < hi
+    }
+
+    /// Smallest gap over wheel points `lo..hi` (possibly on the edge).
     fn search(
         &self,
         side: f64,
@@ -361,8 +389,7 @@ impl ContactModel {
                 }
             }
         }
-        // a minimum on the region's edge belongs to the neighbouring region (or to none)
-        best.filter(|b| b.i > lo && b.i + 1 < hi)
+        best
     }
 
     /// Contacts of the wheel on `side` (+1 left, −1 right) for wheelset displacements
@@ -389,7 +416,7 @@ impl ContactModel {
             };
             out.hint[k] = found.map(|h| h.i);
             if let Some(hit) = found {
-                if hit.gap < 0.0 {
+                if hit.gap < 0.0 && Self::interior(&hit, lo, hi) {
                     self.patch(side, q, qd, speed, rail, hit, &mut out.patches[k]);
                 }
             }
