@@ -6,6 +6,7 @@
 //! every example all read the same list.
 
 pub mod opts;
+pub mod plot_api;
 pub mod run;
 
 use crate::Error;
@@ -98,7 +99,12 @@ impl Api<'_> {
             example,
         } = doc
         {
-            reg = reg.with_comments([format!("/// {signature}\n/// {doc}")]);
+            // Rhai wants one string with every line led by `///`.
+            let comment: Vec<String> = std::iter::once(signature)
+                .chain(doc.lines())
+                .map(|l| format!("/// {l}"))
+                .collect();
+            reg = reg.with_comments([comment.join("\n")]);
             self.docs.push(FnDoc {
                 name,
                 signature,
@@ -171,7 +177,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
-    let _ = api;
+    plot_api::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.
