@@ -666,10 +666,9 @@ mod tests {
         assert!(complete_word(&names, "x.whi", 5).1.is_empty());
         assert!(complete_word(&names, "let a = ", 8).1.is_empty());
         // The cursor may be inside the line.
-        assert_eq!(
-            complete_word(&names, "pl(1)", 2),
-            (0, vec!["plot".to_string()])
-        );
+        let (at, words) = complete_word(&names, "pl(1)", 2);
+        assert_eq!(at, 0);
+        assert!(words.contains(&"plot".to_string()), "{words:?}");
     }
 
     #[test]

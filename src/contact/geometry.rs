@@ -405,18 +405,39 @@ impl ContactModel {
     ) {
         let n = self.ws.len();
         let regions = [(self.split, n), (0, self.split)];
+        let mut hits: [Option<Hit>; 2] = [None, None];
         for (k, &(lo, hi)) in regions.iter().enumerate() {
             out.patches[k] = ContactPatch::default();
             if hi < lo + 3 {
                 continue;
             }
-            let found = match out.hint[k] {
+            hits[k] = match out.hint[k] {
                 Some(h) => self.search_from(side, q, rail, lo, hi, h),
                 None => self.search(side, q, rail, lo, hi),
             };
-            out.hint[k] = found.map(|h| h.i);
-            if let Some(hit) = found {
-                if hit.gap < 0.0 && Self::interior(&hit, lo, hi) {
+            out.hint[k] = hits[k].map(|h| h.i);
+        }
+        // A region's minimum on its own outer edge is off the profile: no contact. On the
+        // tread/flange split it is the other region's contact passing over, unless that
+        // region has no interior minimum, when it is one contact straddling the split.
+        let interior =
+            |k: usize| hits[k].is_some_and(|h| Self::interior(&h, regions[k].0, regions[k].1));
+        let at_split = |k: usize| {
+            hits[k].is_some_and(|h| {
+                if k == 0 {
+                    h.i == self.split
+                } else {
+                    h.i + 1 == self.split
+                }
+            })
+        };
+        let gap = |k: usize| hits[k].map_or(f64::INFINITY, |h| h.gap);
+        for (k, found) in hits.iter().enumerate() {
+            let o = 1 - k;
+            let straddles =
+                at_split(k) && !interior(o) && (gap(k) < gap(o) || (k == 0 && gap(k) == gap(o)));
+            if let Some(hit) = *found {
+                if hit.gap < 0.0 && (interior(k) || straddles) {
                     self.patch(side, q, qd, speed, rail, hit, &mut out.patches[k]);
                 }
             }

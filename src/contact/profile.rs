@@ -152,6 +152,13 @@ impl WheelProfile {
         })
     }
 
+    /// The same shape with radius `r0` at the tape circle (s = 0): every radius shifted.
+    pub fn with_radius(&self, r0: f64) -> Result<Self> {
+        let at0 = super::hertz::interp(&self.s, &self.r, 0.0);
+        let r = self.r.iter().map(|r| r + r0 - at0).collect();
+        Self::from_points(&self.name, self.s.clone(), r, self.flange_split, self.kind)
+    }
+
     /// A plain conical tread without flange: r = r0 − λ s over `s ∈ [−half, half]`.
     pub fn conical(r0: f64, conicity: f64, half_width: f64) -> Result<Self> {
         if !(r0 > 0.0 && conicity.is_finite() && conicity >= 0.0 && half_width > 0.0) {

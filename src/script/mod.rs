@@ -7,6 +7,7 @@
 
 pub mod opts;
 pub mod plot_api;
+pub mod railway;
 pub mod run;
 
 use crate::Error;
@@ -178,6 +179,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
     plot_api::register(api);
+    railway::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

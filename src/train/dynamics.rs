@@ -55,17 +55,22 @@ pub struct VehicleDynamics {
     /// wheelset 1 left, …).
     pub contacts: [WheelContact; NWHEELS],
     committed_contacts: [WheelContact; NWHEELS],
+    committed_rails: [RailState; NWHEELS],
+    trial_rails: [RailState; NWHEELS],
     /// Newton iterations of the last trial.
     pub iterations: usize,
     /// How many times the iteration matrix was rebuilt because Newton converged slowly.
     pub refactors: usize,
+    /// How many steps had to be split into sub-steps.
+    pub substeps: usize,
 }
 
 /// A Newton correction below this is converged (m or rad): 1 nm against contact
 /// compressions of about 0.1 mm.
 const TOL: f64 = 1.0e-9;
 const MAX_ITER: usize = 60;
-/// Rebuild the iteration matrix at the current state after this many iterations.
+/// After this many iterations, rebuild the iteration matrix at the current state at every
+/// iteration (full Newton) until it converges.
 const REFACTOR_AFTER: usize = 12;
 
 impl VehicleDynamics {
@@ -108,8 +113,11 @@ impl VehicleDynamics {
             at: Vec31::zeros(),
             contacts: [WheelContact::default(); NWHEELS],
             committed_contacts: [WheelContact::default(); NWHEELS],
+            committed_rails: *rails,
+            trial_rails: *rails,
             iterations: 0,
             refactors: 0,
+            substeps: 0,
         };
         d.equilibrate(rails)?;
         let (u, v) = (d.u, d.v);
@@ -245,8 +253,64 @@ impl VehicleDynamics {
 
     /// Advance a trial state from the committed one to the end of the step, for the rail
     /// states `rails` (one per wheel) at that time. Leaves the contact forces in
-    /// [`Self::contacts`]. `time` only names the step in errors.
+    /// [`Self::contacts`]. `time` only names the step in errors. When Newton fails (a wheel
+    /// lifting off and landing, a flange striking), the step is split into 2, 4, then 8
+    /// sub-steps with the rail states interpolated linearly from the committed ones.
     pub fn trial(&mut self, rails: &[RailState; NWHEELS], time: f64) -> Result<()> {
+        let first = self.step(rails, time);
+        if first.is_ok() {
+            self.trial_rails = *rails;
+            return first;
+        }
+        let dt = self.dt;
+        let saved = (self.u, self.v, self.a, self.committed_contacts);
+        let mut result = first;
+        for n in [2usize, 4, 8] {
+            self.dt = dt / n as f64;
+            let (u, v) = (self.u, self.v);
+            let from = self.committed_rails;
+            result = self.factor_at(&u, &v, &from).and_then(|_| {
+                for j in 1..=n {
+                    let w = j as f64 / n as f64;
+                    let mut r = from;
+                    for (k, rk) in r.iter_mut().enumerate() {
+                        let (a, b) = (from[k], rails[k]);
+                        let l = |x: f64, y: f64| x + w * (y - x);
+                        *rk = RailState {
+                            y: l(a.y, b.y),
+                            z: l(a.z, b.z),
+                            roll: l(a.roll, b.roll),
+                            vy: l(a.vy, b.vy),
+                            vz: l(a.vz, b.vz),
+                            vroll: l(a.vroll, b.vroll),
+                        };
+                    }
+                    self.step(&r, time - dt + w * dt)?;
+                    if j < n {
+                        self.commit_inner();
+                    }
+                }
+                Ok(())
+            });
+            // the sub-steps' end is the trial state; the committed state is the step's start
+            let trial = (self.ut, self.vt, self.at, self.contacts);
+            (self.u, self.v, self.a, self.committed_contacts) = saved;
+            (self.ut, self.vt, self.at, self.contacts) = trial;
+            if result.is_ok() {
+                self.substeps += 1;
+                break;
+            }
+        }
+        self.dt = dt;
+        let (u, v) = (self.u, self.v);
+        let from = self.committed_rails;
+        self.factor_at(&u, &v, &from)?;
+        self.trial_rails = *rails;
+        result
+    }
+
+    /// One Newmark step of `self.dt` from the committed state, by modified Newton.
+    fn step(&mut self, rails: &[RailState; NWHEELS], time: f64) -> Result<()> {
         let dt = self.dt;
         let a0 = 1.0 / (BETA * dt * dt);
         let a2 = 1.0 / (BETA * dt);
@@ -267,7 +331,7 @@ impl VehicleDynamics {
             if !last.is_finite() {
                 break;
             }
-            if it == REFACTOR_AFTER {
+            if it >= REFACTOR_AFTER {
                 // converging slowly: the contact state has moved away from the tangent
                 let vel = self.v
                     + (self.a * (1.0 - GAMMA)
@@ -292,9 +356,26 @@ impl VehicleDynamics {
                     .total_cmp(&(u[j] - self.u[j]).abs())
             })
             .unwrap_or(0);
+        let mut patches = String::new();
+        if worst >= 15 {
+            let w = (worst - 15) / 4;
+            for (side, c) in ["left", "right"]
+                .iter()
+                .zip(&self.contacts[2 * w..2 * w + 2])
+            {
+                for (name, p) in ["tread", "flange"].iter().zip(&c.patches) {
+                    if p.active {
+                        patches.push_str(&format!(
+                            "; {side} {name}: N {:.0} N at y {:.4} m, angle {:.3} rad",
+                            p.normal_force, p.point[1], p.angle
+                        ));
+                    }
+                }
+            }
+        }
         Err(Error::NoConvergence(format!(
             "vehicle step at t = {time:.6} s did not converge in {MAX_ITER} iterations (last \
-             correction {last:e}, largest motion at DOF {worst}: {}); reduce dt",
+             correction {last:e}, largest motion at DOF {worst}: {}{patches}); reduce dt",
             dof_name(worst)
         )))
     }
@@ -311,11 +392,17 @@ impl VehicleDynamics {
         self.contact_forces(&uu, &vv, self.speed, rails, &mut f);
         self.a = (self.gravity + f - self.c * vv - self.k * uu).component_div(&self.m);
         self.committed_contacts = self.contacts;
+        self.committed_rails = *rails;
         self.revert();
     }
 
     /// Accept the trial state.
     pub fn commit(&mut self) {
+        self.commit_inner();
+        self.committed_rails = self.trial_rails;
+    }
+
+    fn commit_inner(&mut self) {
         self.u = self.ut;
         self.v = self.vt;
         self.a = self.at;
@@ -328,6 +415,7 @@ impl VehicleDynamics {
         self.vt = self.v;
         self.at = self.a;
         self.contacts = self.committed_contacts;
+        self.trial_rails = self.committed_rails;
     }
 }
 

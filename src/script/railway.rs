@@ -1,0 +1,985 @@
+//! Script names of the railway subsystem: vehicles, trains, wheel and rail profiles,
+//! track irregularities and runs on a rigid track.
+
+use super::opts::{finite, index, nums, to_array, Opts};
+use super::{doc, Api, OrRhai, Rr};
+use crate::contact::profile::{RailProfile, TreadKind, WheelProfile};
+use crate::contact::{ContactModel, ContactParams, HertzConstant};
+use crate::plot::{line_chart, Chart, Series};
+use crate::track::irregularity::{welch, Irregularity, Spectrum};
+use crate::train::run::{run, sperling, RunOptions, RunResult};
+use crate::train::{Train, VehicleParams};
+use crate::{output, Error, Result};
+use rhai::{Array, Dynamic, Map};
+use std::sync::Arc;
+
+/// A vehicle as scripts hold it: a name and its parameters.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    /// Name (for messages and results).
+    pub name: String,
+    /// Parameters.
+    pub params: VehicleParams,
+}
+
+/// A run's results as scripts hold them.
+#[derive(Debug, Clone)]
+pub struct RunResults {
+    /// The histories.
+    pub r: Arc<RunResult>,
+}
+
+const VEHICLE_KEYS: &[&str] = &[
+    "name", "mc", "jcx", "jcy", "jcz", "mt", "jtx", "jty", "jtz", "mw", "jwx", "jwz", "kpx", "kpy",
+    "kpz", "cpx", "cpy", "cpz", "ksx", "ksy", "ksz", "csx", "csy", "csz", "lc", "lt", "dw", "ds",
+    "hcb", "hbt", "htw", "r0", "b0", "length",
+];
+
+fn vehicle_from(m: &Map) -> Result<Vehicle> {
+    let o = Opts::new(m, "vehicle", VEHICLE_KEYS)?;
+    let n = |k: &str| o.req_num(k);
+    let tri = |a: &str, b: &str, c: &str| -> Result<[f64; 3]> { Ok([n(a)?, n(b)?, n(c)?]) };
+    let params = VehicleParams {
+        mc: n("mc")?,
+        jcx: n("jcx")?,
+        jcy: n("jcy")?,
+        jcz: n("jcz")?,
+        mt: n("mt")?,
+        jtx: n("jtx")?,
+        jty: n("jty")?,
+        jtz: n("jtz")?,
+        mw: n("mw")?,
+        jwx: n("jwx")?,
+        jwz: n("jwz")?,
+        kp: tri("kpx", "kpy", "kpz")?,
+        cp: tri("cpx", "cpy", "cpz")?,
+        ks: tri("ksx", "ksy", "ksz")?,
+        cs: tri("csx", "csy", "csz")?,
+        lc: n("lc")?,
+        lt: n("lt")?,
+        dw: n("dw")?,
+        ds: n("ds")?,
+        hcb: n("hcb")?,
+        hbt: n("hbt")?,
+        htw: n("htw")?,
+        r0: n("r0")?,
+        b0: n("b0")?,
+        length: n("length")?,
+    };
+    let name = o.str_opt("name")?.unwrap_or_else(|| "vehicle".into());
+    params
+        .validate()
+        .map_err(|e| Error::input(format!("{e} (vehicle '{name}')")))?;
+    Ok(Vehicle { name, params })
+}
+
+fn vehicle_map(v: &Vehicle) -> Map {
+    let p = &v.params;
+    let vals = [
+        p.mc, p.jcx, p.jcy, p.jcz, p.mt, p.jtx, p.jty, p.jtz, p.mw, p.jwx, p.jwz, p.kp[0], p.kp[1],
+        p.kp[2], p.cp[0], p.cp[1], p.cp[2], p.ks[0], p.ks[1], p.ks[2], p.cs[0], p.cs[1], p.cs[2],
+        p.lc, p.lt, p.dw, p.ds, p.hcb, p.hbt, p.htw, p.r0, p.b0, p.length,
+    ];
+    let mut m = Map::new();
+    m.insert("name".into(), Dynamic::from(v.name.clone()));
+    for (k, x) in VEHICLE_KEYS[1..].iter().zip(vals) {
+        m.insert((*k).into(), Dynamic::from_float(x));
+    }
+    m
+}
+
+fn vehicles_of(a: &Array) -> Result<Vec<VehicleParams>> {
+    a.iter()
+        .enumerate()
+        .map(|(i, v)| {
+            v.clone()
+                .try_cast::<Vehicle>()
+                .map(|v| v.params)
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "train: element {i} is a {}, not a vehicle",
+                        v.type_name()
+                    ))
+                })
+        })
+        .collect()
+}
+
+fn loads_array(loads: &[[f64; 2]]) -> Array {
+    loads
+        .iter()
+        .map(|l| Dynamic::from_array(to_array(l)))
+        .collect()
+}
+
+fn wheel_profile(kind: &str, m: &Map) -> Result<WheelProfile> {
+    match kind {
+        "worn" => {
+            let o = Opts::new(m, "wheel_profile(\"worn\")", &["r0"])?;
+            WheelProfile::worn(o.num_or("r0", 0.42)?)
+        }
+        "conical" => {
+            let o = Opts::new(
+                m,
+                "wheel_profile(\"conical\")",
+                &["r0", "conicity", "half_width"],
+            )?;
+            WheelProfile::conical(
+                o.num_or("r0", 0.42)?,
+                o.num_or("conicity", 0.05)?,
+                o.num_or("half_width", 0.06)?,
+            )
+        }
+        "points" => {
+            let o = Opts::new(
+                m,
+                "wheel_profile(\"points\")",
+                &["s", "r", "flange_split", "kind"],
+            )?;
+            let s = nums(o.req("s")?, "wheel_profile: 's'")?;
+            let r = nums(o.req("r")?, "wheel_profile: 'r'")?;
+            let split = o.num_or("flange_split", f64::NEG_INFINITY)?;
+            let kind = match o.str_opt("kind")?.as_deref() {
+                None | Some("worn") => TreadKind::Worn,
+                Some("conical") => TreadKind::Conical,
+                Some(k) => {
+                    return Err(Error::input(format!(
+                        "wheel_profile: kind '{k}' is not \"worn\" or \"conical\""
+                    )))
+                }
+            };
+            WheelProfile::from_points("points", s, r, split, kind)
+        }
+        _ => Err(Error::input(format!(
+            "wheel_profile: unknown shape '{kind}'; known: worn, conical, points"
+        ))),
+    }
+}
+
+fn rail_profile(kind: &str, m: &Map) -> Result<RailProfile> {
+    match kind {
+        "chn60" => {
+            Opts::new(m, "rail_profile(\"chn60\")", &[])?;
+            RailProfile::chn60()
+        }
+        "crown" => {
+            let o = Opts::new(m, "rail_profile(\"crown\")", &["radius", "half_width"])?;
+            RailProfile::crown(o.num_or("radius", 0.3)?, o.num_or("half_width", 0.02)?)
+        }
+        "points" => {
+            let o = Opts::new(m, "rail_profile(\"points\")", &["t", "h", "gauge_point"])?;
+            let t = nums(o.req("t")?, "rail_profile: 't'")?;
+            let h = nums(o.req("h")?, "rail_profile: 'h'")?;
+            let g = super::opts::vec_n::<2>(o.req("gauge_point")?, "rail_profile: 'gauge_point'")?;
+            RailProfile::from_points("points", t, h, (g[0], g[1]))
+        }
+        _ => Err(Error::input(format!(
+            "rail_profile: unknown shape '{kind}'; known: chn60, crown, points"
+        ))),
+    }
+}
+
+const RUN_KEYS: &[&str] = &[
+    "speed",
+    "distance",
+    "dt",
+    "irregularity",
+    "wheel",
+    "rail",
+    "mu",
+    "gauge",
+    "cant",
+    "e",
+    "nu",
+    "constant",
+    "lead_in",
+    "record_dt",
+];
+
+fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
+    let o = Opts::new(m, "run", RUN_KEYS)?;
+    let irregularity = match o.get("irregularity") {
+        None => None,
+        Some(v) => Some(v.clone().try_cast::<Arc<Irregularity>>().ok_or_else(|| {
+            Error::input(format!(
+                "run: 'irregularity' must be an irregularity, got {}",
+                v.type_name()
+            ))
+        })?),
+    };
+    let wheel = match o.get("wheel") {
+        None => WheelProfile::worn(0.42)?,
+        Some(v) => v.clone().try_cast::<WheelProfile>().ok_or_else(|| {
+            Error::input(format!(
+                "run: 'wheel' must be a wheel profile, got {}",
+                v.type_name()
+            ))
+        })?,
+    };
+    let rail = match o.get("rail") {
+        None => RailProfile::chn60()?,
+        Some(v) => v.clone().try_cast::<RailProfile>().ok_or_else(|| {
+            Error::input(format!(
+                "run: 'rail' must be a rail profile, got {}",
+                v.type_name()
+            ))
+        })?,
+    };
+    let constant = match o.str_opt("constant")?.as_deref() {
+        None | Some("zhai") => HertzConstant::Zhai,
+        Some("exact") => HertzConstant::Exact,
+        Some(c) => {
+            return Err(Error::input(format!(
+                "run: constant '{c}' is not \"zhai\" or \"exact\""
+            )))
+        }
+    };
+    let base = ContactParams::default();
+    let params = ContactParams {
+        e: o.num_or("e", base.e)?,
+        nu: o.num_or("nu", base.nu)?,
+        mu: o.num_or("mu", base.mu)?,
+        gauge: o.num_or("gauge", base.gauge)?,
+        cant: o.num_or("cant", 1.0 / 40.0)?.atan(),
+        constant,
+        ..base
+    };
+    // one contact model per distinct wheel (radius and tape-circle spacing)
+    let mut models: Vec<((f64, f64), Arc<ContactModel>)> = Vec::new();
+    for v in &tr.vehicles {
+        if !models.iter().any(|(k, _)| *k == (v.r0, v.b0)) {
+            let w = wheel.with_radius(v.r0)?;
+            let p = ContactParams {
+                r0: v.r0,
+                b0: v.b0,
+                ..params
+            };
+            models.push(((v.r0, v.b0), Arc::new(ContactModel::new(&w, &rail, p)?)));
+        }
+    }
+    if models.len() > 1 {
+        return Err(Error::input(
+            "run: vehicles with different wheel radii in one train are not supported yet; \
+             give all vehicles the same r0 and b0",
+        ));
+    }
+    let opts = RunOptions {
+        speed: o.req_pos("speed")?,
+        distance: o.req_pos("distance")?,
+        dt: o.req_pos("dt")?,
+        irregularity,
+        contact: models[0].1.clone(),
+        lead_in: o.nonneg_or("lead_in", 20.0)?,
+        record_dt: o.num_or("record_dt", 0.002)?,
+    };
+    run(tr, &opts)
+}
+
+const WHAT: &str = "P, Q, Q/P, dP/P (per wheel), H (per wheelset), az, ay (per car body)";
+
+/// A recorded history by name and index.
+fn history(r: &RunResult, what: &str, i: i64) -> Result<Vec<f64>> {
+    let pick = |n: usize| -> Result<usize> {
+        usize::try_from(i)
+            .ok()
+            .filter(|&k| k < n)
+            .ok_or_else(|| Error::input(format!("history '{what}': index {i} is not in 0..{n}")))
+    };
+    let f = |v: &[f32]| v.iter().map(|&x| x as f64).collect::<Vec<f64>>();
+    Ok(match what {
+        "P" => f(&r.p[pick(r.p.len())?]),
+        "Q" => f(&r.q[pick(r.q.len())?]),
+        "Q/P" => {
+            let k = pick(r.p.len())?;
+            r.p[k]
+                .iter()
+                .zip(&r.q[k])
+                .map(|(&p, &q)| if p > 0.0 { (q / p).abs() as f64 } else { 0.0 })
+                .collect()
+        }
+        "dP/P" => {
+            let k = pick(r.p.len())?;
+            let ps = r.p_static[k];
+            r.p[k].iter().map(|&p| (ps - p as f64) / ps).collect()
+        }
+        "H" => {
+            let k = pick(r.p.len() / 2)?;
+            r.q[2 * k]
+                .iter()
+                .zip(&r.q[2 * k + 1])
+                .map(|(&a, &b)| (a + b) as f64)
+                .collect()
+        }
+        "az" => f(&r.az[pick(r.az.len())?]),
+        "ay" => f(&r.ay[pick(r.ay.len())?]),
+        _ => {
+            return Err(Error::input(format!(
+                "history: unknown quantity '{what}'; known: {WHAT}"
+            )))
+        }
+    })
+}
+
+fn unit(what: &str) -> &'static str {
+    match what {
+        "P" | "Q" | "H" => "N",
+        "az" | "ay" => "m/s²",
+        _ => "-",
+    }
+}
+
+fn csv(r: &RunResult) -> String {
+    let mut s = String::from("t,x_front");
+    for k in 0..r.p.len() {
+        s.push_str(&format!(",P{k},Q{k}"));
+    }
+    for k in 0..r.p.len() / 2 {
+        s.push_str(&format!(",H{k}"));
+    }
+    for k in 0..r.az.len() {
+        s.push_str(&format!(",az{k},ay{k}"));
+    }
+    s.push('\n');
+    for n in 0..r.time.len() {
+        s.push_str(&format!("{},{}", r.time[n], r.front[n]));
+        for k in 0..r.p.len() {
+            s.push_str(&format!(",{},{}", r.p[k][n], r.q[k][n]));
+        }
+        for k in 0..r.p.len() / 2 {
+            s.push_str(&format!(",{}", r.q[2 * k][n] + r.q[2 * k + 1][n]));
+        }
+        for k in 0..r.az.len() {
+            s.push_str(&format!(",{},{}", r.az[k][n], r.ay[k][n]));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The Welch PSD of component `c` of `irr` next to its target, over the sampled band.
+fn psd_data(irr: &Irregularity, c: usize, segment: f64) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let spec = irr.spectrum.ok_or_else(|| {
+        Error::input("psd: this irregularity is a deterministic shape, not a spectrum sample")
+    })?;
+    let nseg = (segment / irr.dx) as usize;
+    let (f, s) = welch(&irr.series(c), irr.dx, nseg)?;
+    let (lo, hi) = (1.0 / irr.wavelengths[1], 1.0 / irr.wavelengths[0]);
+    let mut out = (Vec::new(), Vec::new(), Vec::new());
+    for (fk, sk) in f.into_iter().zip(s) {
+        if fk >= lo && fk <= hi {
+            out.0.push(fk);
+            out.1.push(sk);
+            out.2.push(spec.psd(c, fk));
+        }
+    }
+    Ok(out)
+}
+
+fn component_index(irr: &Irregularity, name: &str) -> Result<usize> {
+    let names = irr
+        .spectrum
+        .map_or(crate::track::irregularity::COMPONENTS, |s| s.components());
+    names.iter().position(|&n| n == name).ok_or_else(|| {
+        Error::input(format!(
+            "irregularity: unknown component '{name}'; known: {}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// Register the railway names.
+pub fn register(api: &mut Api) {
+    api.engine.register_type_with_name::<Vehicle>("Vehicle");
+    api.engine.register_type_with_name::<Train>("Train");
+    api.engine
+        .register_type_with_name::<WheelProfile>("WheelProfile");
+    api.engine
+        .register_type_with_name::<RailProfile>("RailProfile");
+    api.engine
+        .register_type_with_name::<Arc<Irregularity>>("Irregularity");
+    api.engine
+        .register_type_with_name::<RunResults>("RunResults");
+
+    api.reg(
+        "vehicle",
+        doc(
+            "vehicle(#{ name, mc, jcx, jcy, jcz, mt, jtx, jty, jtz, mw, jwx, jwz, kpx, kpy, kpz, cpx, cpy, cpz, ksx, ksy, ksz, csx, csy, csz, lc, lt, dw, ds, hcb, hbt, htw, r0, b0, length }) -> Vehicle",
+            "A 31-DOF vehicle (car body and two bogies with sway, bounce, roll, pitch, yaw; four \
+             wheelsets with sway, bounce, roll, yaw). SI units. Masses mc, mt, mw (kg); inertias \
+             j?x roll, j?y pitch, j?z yaw (kg m²) of body c, bogie t, wheelset w; primary kp?/cp? \
+             per axle box and secondary ks?/cs? per bogie side, in x, y, z (N/m, N s/m); lc half \
+             bogie spacing, lt half wheelbase, dw/ds half lateral spans of primary/secondary, hcb \
+             body CG above the secondary, hbt secondary above the bogie CG, htw bogie CG above \
+             the wheelset centre, r0 wheel radius, b0 half tape-circle distance, length over \
+             couplers (m). Every key but name is required. stdlib `vehicles` has presets.",
+            r#"import "vehicles" as lib;
+let p = lib::hs_car().params();
+p.kpz = 2.0 * p.kpz;
+let v = vehicle(p);
+print(v.mass());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |m: Map| -> Rr<Vehicle> { vehicle_from(&m).rhai() });
+
+    api.reg(
+        "params",
+        doc(
+            "veh.params() -> map",
+            "The vehicle's parameters as the map `vehicle(...)` takes (to copy and modify).",
+            r#"import "vehicles" as lib;
+print(lib::c80().params().kpz);"#,
+        ),
+    )
+    .register_into_engine(api.engine, |v: &mut Vehicle| -> Map { vehicle_map(v) });
+
+    api.reg(
+        "mass",
+        doc(
+            "veh.mass() -> kg",
+            "Total mass: car body, two bogies, four wheelsets.",
+            r#"import "vehicles" as lib;
+print(lib::c80().mass());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |v: &mut Vehicle| -> f64 {
+        v.params.total_mass()
+    });
+
+    api.reg(
+        "frequencies",
+        doc(
+            "veh.frequencies() -> [#{ f, label }]",
+            "Natural frequencies (Hz, ascending) of the car body and bogies with the wheelsets \
+             held, each labelled by its dominant motion, e.g. \"body bounce\", \"bogie yaw\".",
+            r#"import "vehicles" as lib;
+for m in lib::hs_car().frequencies() { print(`${m.label}: ${m.f} Hz`); }"#,
+        ),
+    )
+    .register_into_engine(api.engine, |v: &mut Vehicle| -> Rr<Array> {
+        let f = v.params.frequencies().rhai()?;
+        Ok(f.into_iter()
+            .map(|(f, l)| {
+                let mut m = Map::new();
+                m.insert("f".into(), Dynamic::from_float(f));
+                m.insert("label".into(), Dynamic::from(l));
+                Dynamic::from_map(m)
+            })
+            .collect())
+    });
+
+    api.reg(
+        "train",
+        doc(
+            "train([v1, v2, ...], #{ gaps }) -> Train",
+            "Couple vehicles front to rear. `gaps` (optional): one number for every joint, or \
+             an array of one per joint: the space between coupler faces, m (default 0).",
+            r#"import "vehicles" as lib;
+let tr = train([lib::ss4_half(), lib::c80(), lib::c80()], #{ gaps: 0.0 });
+print(tr.length());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |vs: Array, m: Map| -> Rr<Train> {
+        let o = Opts::new(&m, "train", &["gaps"]).rhai()?;
+        let v = vehicles_of(&vs).rhai()?;
+        let joints = v.len().saturating_sub(1);
+        let gaps = match o.get("gaps") {
+            None => vec![0.0; joints],
+            Some(g) if g.is_array() => nums(g, "train: 'gaps'").rhai()?,
+            Some(g) => vec![finite(g, "train: 'gaps'").rhai()?; joints],
+        };
+        Train::new(v, &gaps).rhai()
+    });
+    api.reg("train", super::Doc::Overload).register_into_engine(
+        api.engine,
+        |vs: Array| -> Rr<Train> {
+            let v = vehicles_of(&vs).rhai()?;
+            let n = v.len().saturating_sub(1);
+            Train::new(v, &vec![0.0; n]).rhai()
+        },
+    );
+
+    api.reg(
+        "axle_positions",
+        doc(
+            "tr.axle_positions() -> [m]",
+            "Distance of every axle behind the train's front coupler face, front axle first.",
+            r#"import "vehicles" as lib;
+print(train([lib::c80()]).axle_positions());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |t: &mut Train| -> Array {
+        to_array(&t.axle_positions())
+    });
+
+    api.reg(
+        "static_wheel_loads",
+        doc(
+            "tr.static_wheel_loads() -> [[left, right], ...]",
+            "Static wheel loads of every axle (N), front axle first, from the vehicles' statics \
+             with the wheelsets held (also `veh.static_wheel_loads()`).",
+            r#"import "vehicles" as lib;
+let l = train([lib::c80()]).static_wheel_loads();
+print(l[0]);"#,
+        ),
+    )
+    .register_into_engine(api.engine, |t: &mut Train| -> Rr<Array> {
+        Ok(loads_array(&t.static_wheel_loads().rhai()?))
+    });
+    api.reg("static_wheel_loads", super::Doc::Overload)
+        .register_into_engine(api.engine, |v: &mut Vehicle| -> Rr<Array> {
+            Ok(loads_array(&v.params.static_wheel_loads().rhai()?))
+        });
+
+    api.reg(
+        "length",
+        doc(
+            "tr.length() -> m",
+            "Length of the train over couplers, gaps included.",
+            r#"import "vehicles" as lib;
+print(train([lib::c80(), lib::c80()]).length());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |t: &mut Train| -> f64 { t.length() });
+
+    api.reg(
+        "weight",
+        doc(
+            "tr.weight() -> N",
+            "Weight of the train (g = 9.81 m/s²).",
+            r#"import "vehicles" as lib;
+print(train([lib::c80()]).weight());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |t: &mut Train| -> f64 { t.weight() });
+
+    api.reg(
+        "wheel_profile",
+        doc(
+            "wheel_profile(shape, #{ ... }) -> WheelProfile",
+            "A wheel profile. \"worn\" #{ r0 }: LM-like worn-type tread with flange, built from \
+             arcs (see src/contact/profile.rs for its construction); \"conical\" #{ r0, \
+             conicity, half_width }: plain cone without flange (tests); \"points\" #{ s, r, \
+             flange_split, kind }: radius r at lateral coordinate s from the tape circle \
+             (positive to the field side), points with s < flange_split form the flange region, \
+             kind \"worn\" or \"conical\" picks Zhai's contact constant. A run sets the radius \
+             at s = 0 to the vehicle's r0.",
+            r#"let w = wheel_profile("conical", #{ r0: 0.42, conicity: 0.05 });
+print(w.radius(0.01));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |kind: &str, m: Map| -> Rr<WheelProfile> {
+        wheel_profile(kind, &m).rhai()
+    });
+    api.reg("wheel_profile", super::Doc::Overload)
+        .register_into_engine(api.engine, |kind: &str| -> Rr<WheelProfile> {
+            wheel_profile(kind, &Map::new()).rhai()
+        });
+
+    api.reg(
+        "radius",
+        doc(
+            "wheel.radius(s) -> m",
+            "Wheel radius at lateral coordinate s (m from the tape circle, + to the field side).",
+            r#"print(wheel_profile("worn").radius(-0.03));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |w: &mut WheelProfile, s: Dynamic| -> Rr<f64> {
+        let s = finite(&s, "radius: s").rhai()?;
+        Ok(crate::contact::hertz::interp(&w.s, &w.r, s))
+    });
+
+    api.reg(
+        "rail_profile",
+        doc(
+            "rail_profile(shape, #{ ... }) -> RailProfile",
+            "A rail head profile. \"chn60\": 60 kg/m head from its arcs R300, R80, R13 and 73 mm \
+             width; \"crown\" #{ radius, half_width }: one crown arc; \"points\" #{ t, h, \
+             gauge_point: [t, h] }: height h at lateral coordinate t from the head centre (+ to \
+             the field side), gauge measured at gauge_point. Cant and gauge are run options.",
+            r#"let r = rail_profile("chn60");
+print(r.height(0.02));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |kind: &str, m: Map| -> Rr<RailProfile> {
+        rail_profile(kind, &m).rhai()
+    });
+    api.reg("rail_profile", super::Doc::Overload)
+        .register_into_engine(api.engine, |kind: &str| -> Rr<RailProfile> {
+            rail_profile(kind, &Map::new()).rhai()
+        });
+
+    api.reg(
+        "height",
+        doc(
+            "rail.height(t) -> m",
+            "Rail head height at lateral coordinate t (m from the head centre), 0 at the crown.",
+            r#"print(rail_profile("crown", #{ radius: 0.3, half_width: 0.02 }).height(0.01));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut RailProfile, t: Dynamic| -> Rr<f64> {
+        let t = finite(&t, "height: t").rhai()?;
+        Ok(crate::contact::hertz::interp(&r.t, &r.h, t))
+    });
+
+    api.reg(
+        "irregularity",
+        doc(
+            "irregularity(#{ spectrum, seed, length, wavelengths }) -> Irregularity",
+            "A track irregularity sample over x in [0, length] m by the spectral representation \
+             (ChaCha8 phases from the integer `seed`: the same sample on every machine). \
+             `spectrum`: fra1..fra6 (US FRA classes; 1-4 unverified), german_low, german_high, \
+             china_hs (Chinese high-speed), china_main (Chinese main line, rails given \
+             separately). `wavelengths`: [min, max] m (default [1.0, 150.0]). Components: \
+             vertical profile, alignment, cross-level (left minus right height) and gauge.",
+            r#"let irr = irregularity(#{ spectrum: "fra5", seed: 7, length: 500.0, wavelengths: [1.0, 150.0] });
+print(irr.at(100.0));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |m: Map| -> Rr<Arc<Irregularity>> {
+        let o = Opts::new(&m, "irregularity", &["spectrum", "seed", "length", "wavelengths"]).rhai()?;
+        let spec = Spectrum::parse(&o.req_str("spectrum").rhai()?).rhai()?;
+        let seed = index(o.req("seed").rhai()?, "irregularity: 'seed'").rhai()? as u64;
+        let length = o.req_pos("length").rhai()?;
+        let wl = match o.get("wavelengths") {
+            None => [1.0, 150.0],
+            Some(v) => super::opts::vec_n::<2>(v, "irregularity: 'wavelengths'").rhai()?,
+        };
+        Ok(Arc::new(Irregularity::generate(spec, seed, length, wl).rhai()?))
+    });
+
+    api.reg(
+        "cosine_dip",
+        doc(
+            "cosine_dip(#{ length, start, dip_length, depth }) -> Irregularity",
+            "A perfect track of `length` m with one vertical cosine dip of both rails, `depth` m \
+             deep and `dip_length` m long, starting at x = `start`.",
+            r#"let d = cosine_dip(#{ length: 100.0, start: 50.0, dip_length: 2.0, depth: 0.002 });
+print(d.rail(51.0, "left"));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |m: Map| -> Rr<Arc<Irregularity>> {
+        let o = Opts::new(
+            &m,
+            "cosine_dip",
+            &["length", "start", "dip_length", "depth"],
+        )
+        .rhai()?;
+        Ok(Arc::new(
+            Irregularity::cosine_dip(
+                o.req_pos("length").rhai()?,
+                o.req_num("start").rhai()?,
+                o.req_pos("dip_length").rhai()?,
+                o.req_num("depth").rhai()?,
+            )
+            .rhai()?,
+        ))
+    });
+
+    api.reg(
+        "at",
+        doc(
+            "irr.at(x) -> #{ profile, alignment, crosslevel, gauge }",
+            "The four irregularity components at x (m): vertical profile and alignment of the \
+             track centre line, cross-level (left rail minus right rail height), gauge widening.",
+            r#"let irr = irregularity(#{ spectrum: "german_low", seed: 1, length: 300.0 });
+print(irr.at(10.0).profile);"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |irr: &mut Arc<Irregularity>, x: Dynamic| -> Rr<Map> {
+            let x = finite(&x, "at: x").rhai()?;
+            let v = irr.at(x).rhai()?;
+            let mut m = Map::new();
+            for (k, val) in crate::track::irregularity::COMPONENTS.iter().zip(v) {
+                m.insert((*k).into(), Dynamic::from_float(val));
+            }
+            Ok(m)
+        },
+    );
+
+    api.reg(
+        "rail",
+        doc(
+            "irr.rail(x, \"left\" | \"right\") -> [y, z]",
+            "Lateral (+ to the left) and vertical (+ up) offset of one rail at x, m: \
+             z = profile ± crosslevel/2, y = alignment ± gauge/2.",
+            r#"let irr = irregularity(#{ spectrum: "fra6", seed: 2, length: 300.0 });
+print(irr.rail(20.0, "right"));"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |irr: &mut Arc<Irregularity>, x: Dynamic, side: &str| -> Rr<Array> {
+            let x = finite(&x, "rail: x").rhai()?;
+            let s = match side {
+                "left" => 1.0,
+                "right" => -1.0,
+                _ => {
+                    return Err(Error::input(format!(
+                        "rail: side '{side}' is not \"left\" or \"right\""
+                    )))
+                    .rhai()
+                }
+            };
+            let (v, _) = irr
+                .rail(x, s)
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "rail: x = {x} m is outside the sample [0, {}] m",
+                        irr.length
+                    ))
+                })
+                .rhai()?;
+            Ok(to_array(&v))
+        },
+    );
+
+    api.reg(
+        "psd",
+        doc(
+            "irr.psd(#{ component, segment }) -> #{ f, estimate, target }",
+            "Welch estimate (Hann windows of `segment` m, default 200, half overlapping) of the \
+             one-sided PSD of a component (default \"profile\"; for china_main: left_vertical, \
+             right_vertical, left_lateral, right_lateral) over the sampled band, with the \
+             target spectrum: f in cycles/m, PSD in m²/(cycles/m).",
+            r#"let irr = irregularity(#{ spectrum: "fra5", seed: 3, length: 3000.0 });
+let p = irr.psd(#{ component: "alignment" });
+print(p.f.len());"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |irr: &mut Arc<Irregularity>, m: Map| -> Rr<Map> {
+            let o = Opts::new(&m, "psd", &["component", "segment"]).rhai()?;
+            let c = component_index(
+                irr,
+                &o.str_opt("component").rhai()?.unwrap_or("profile".into()),
+            )
+            .rhai()?;
+            let (f, s, t) = psd_data(irr, c, o.num_or("segment", 200.0).rhai()?).rhai()?;
+            let mut out = Map::new();
+            out.insert("f".into(), Dynamic::from_array(to_array(&f)));
+            out.insert("estimate".into(), Dynamic::from_array(to_array(&s)));
+            out.insert("target".into(), Dynamic::from_array(to_array(&t)));
+            Ok(out)
+        },
+    );
+
+    let env = api.env.clone();
+    api.reg(
+        "plot_psd",
+        doc(
+            "plot_psd(irr, #{ file, component, segment }) -> path",
+            "Plot the Welch PSD of a sample's component against its target spectrum (log10 of \
+             both against log10 f) into the PNG `file` in the output folder.",
+            r#"let irr = irregularity(#{ spectrum: "fra5", seed: 3, length: 3000.0 });
+plot_psd(irr, #{ file: "psd.png", component: "profile" });"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        move |irr: Arc<Irregularity>, m: Map| -> Rr<String> {
+            let o = Opts::new(&m, "plot_psd", &["file", "component", "segment"]).rhai()?;
+            let name = o.str_opt("component").rhai()?.unwrap_or("profile".into());
+            let c = component_index(&irr, &name).rhai()?;
+            let (f, s, t) = psd_data(&irr, c, o.num_or("segment", 200.0).rhai()?).rhai()?;
+            let lf: Vec<f64> = f.iter().map(|x| x.log10()).collect();
+            let lg = |v: &[f64]| v.iter().map(|x| x.max(1e-30).log10()).collect::<Vec<f64>>();
+            let chart = Chart {
+                title: format!("PSD of {name}"),
+                x_label: "log10 f (cycles/m)".into(),
+                y_label: "log10 S (m²/(cycles/m))".into(),
+                series: vec![
+                    Series::line("Welch estimate", lf.clone(), lg(&s)),
+                    Series::line("target", lf, lg(&t)),
+                ],
+                ..Chart::default()
+            };
+            let path = output::resolve(&env.out_dir, &o.req_str("file").rhai()?).rhai()?;
+            line_chart(&path, &chart).rhai()?;
+            Ok(path.display().to_string())
+        },
+    );
+
+    api.reg(
+        "run",
+        doc(
+            "tr.run(#{ speed, distance, dt, irregularity, wheel, rail, mu, gauge, cant, e, nu, constant, lead_in, record_dt }) -> RunResults",
+            "Integrate the train on a rigid track (Newmark average acceleration, Newton on the \
+             wheel-rail forces). speed m/s, distance m travelled, dt s (about 5e-4). The train \
+             starts with its rear coupler at x = 0 in rolling equilibrium; the irregularity \
+             (optional; none = perfect track) fades in over `lead_in` m (default 20). Contact: \
+             wheel (default worn) and rail (default chn60) profiles, mu (0.3), gauge (1.435 m), \
+             cant as a slope (default 1/40), e (2.06e11 Pa), nu (0.3), constant \"zhai\" \
+             (default) or \"exact\" Hertz. Histories are recorded every record_dt s (0.002).",
+            r#"import "vehicles" as lib;
+let tr = train([lib::hs_car()]);
+let irr = irregularity(#{ spectrum: "fra5", seed: 1, length: 200.0 });
+let r = tr.run(#{ speed: kmh(120), distance: 20.0, dt: 0.001, irregularity: irr, lead_in: 5.0 });
+print(r.max("Q/P"));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |t: &mut Train, m: Map| -> Rr<RunResults> {
+        Ok(RunResults { r: Arc::new(run_train(t, &m).rhai()?) })
+    });
+
+    api.reg(
+        "time",
+        doc(
+            "r.time() -> [s]",
+            "Times of the recorded samples.",
+            r#"import "vehicles" as lib;
+let r = train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 0.001 });
+print(r.time().len());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut RunResults| -> Array {
+        to_array(&r.r.time)
+    });
+
+    api.reg(
+        "history",
+        doc(
+            "r.history(what, index) -> [values]",
+            "A recorded history: \"P\" vertical and \"Q\" lateral wheel force (N; wheels \
+             numbered axle by axle, left then right), \"Q/P\" derailment coefficient, \"dP/P\" \
+             wheel unloading (P_static - P)/P_static, \"H\" wheelset lateral force (N, per \
+             axle), \"az\" / \"ay\" car-body CG vertical / lateral acceleration (m/s², per \
+             vehicle).",
+            r#"import "vehicles" as lib;
+let r = train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 0.001 });
+print(r.history("P", 0)[0]);"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |r: &mut RunResults, what: &str, i: i64| -> Rr<Array> {
+            Ok(to_array(&history(&r.r, what, i).rhai()?))
+        },
+    );
+
+    api.reg(
+        "max",
+        doc(
+            "r.max(what) -> value",
+            "Peak over every step and every wheel, axle or vehicle: \"Q/P\", \"dP/P\", \"H\" \
+             (|H|, N), \"az\", \"ay\" (|a|, m/s²).",
+            r#"import "vehicles" as lib;
+let r = train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 0.001 });
+print(r.max("dP/P"));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut RunResults, what: &str| -> Rr<f64> {
+        let p = &r.r.peaks;
+        Ok(match what {
+            "Q/P" => p.q_over_p,
+            "dP/P" => p.unloading,
+            "H" => p.wheelset_lateral,
+            "az" => p.body_vertical,
+            "ay" => p.body_lateral,
+            _ => {
+                return Err(Error::input(format!(
+                    "max: unknown quantity '{what}'; known: Q/P, dP/P, H, az, ay"
+                )))
+                .rhai()
+            }
+        })
+    });
+
+    api.reg(
+        "sperling",
+        doc(
+            "r.sperling(vehicle, \"vertical\" | \"lateral\") -> W",
+            "Sperling ride index of a car body (GB/T 5599-2019 Annex E form, from its CG \
+             acceleration after the lead-in, largest of 5 s windows; needs record_dt <= 1/80 s).",
+            r#"import "vehicles" as lib;
+let irr = irregularity(#{ spectrum: "fra5", seed: 1, length: 400.0 });
+let r = train([lib::hs_car()]).run(#{ speed: 40.0, distance: 100.0, dt: 0.001, irregularity: irr, lead_in: 10.0 });
+print(r.sperling(0, "vertical"));"#,
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut RunResults, veh: i64, dir: &str| -> Rr<f64> {
+        let rr = &r.r;
+        let k = usize::try_from(veh)
+            .ok()
+            .filter(|&k| k < rr.az.len())
+            .ok_or_else(|| Error::input(format!("sperling: vehicle {veh} is not in 0..{}", rr.az.len())))
+            .rhai()?;
+        let sig = match dir {
+            "vertical" => &rr.az[k],
+            "lateral" => &rr.ay[k],
+            _ => {
+                return Err(Error::input(format!(
+                    "sperling: direction '{dir}' is not \"vertical\" or \"lateral\""
+                )))
+                .rhai()
+            }
+        };
+        let first = rr.time.partition_point(|&t| t < rr.lead_in_time);
+        let dt = if rr.time.len() > 1 { rr.time[1] - rr.time[0] } else { 0.0 };
+        sperling(&sig[first..], dt, dir == "vertical").rhai()
+    });
+
+    let env = api.env.clone();
+    api.reg(
+        "save_csv",
+        doc(
+            "r.save_csv(file) -> path",
+            "Write every recorded history to a CSV file in the output folder: t, x_front, then \
+             P and Q of every wheel, H of every axle, az and ay of every car body.",
+            r#"import "vehicles" as lib;
+let r = train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 0.001 });
+r.save_csv("run.csv");"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        move |r: &mut RunResults, file: &str| -> Rr<String> {
+            let path = output::resolve(&env.out_dir, file).rhai()?;
+            output::write_atomic(&path, csv(&r.r).as_bytes()).rhai()?;
+            Ok(path.display().to_string())
+        },
+    );
+
+    let env = api.env.clone();
+    api.reg(
+        "plot",
+        doc(
+            "r.plot(what, index, #{ file, against }) -> path",
+            "Plot one recorded history (names as in `r.history`) against time (default) or \
+             against the train front's position (`against: \"x\"`) into a PNG in the output \
+             folder.",
+            r#"import "vehicles" as lib;
+let r = train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 0.001 });
+r.plot("P", 0, #{ file: "p0.png" });"#,
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        move |r: &mut RunResults, what: &str, i: i64, m: Map| -> Rr<String> {
+            let o = Opts::new(&m, "plot", &["file", "against"]).rhai()?;
+            let y = history(&r.r, what, i).rhai()?;
+            let (x, xl) = match o.str_opt("against").rhai()?.as_deref() {
+                None | Some("t") => (r.r.time.clone(), "t (s)"),
+                Some("x") => (r.r.front.clone(), "train front x (m)"),
+                Some(a) => {
+                    return Err(Error::input(format!(
+                        "plot: against '{a}' is not \"t\" or \"x\""
+                    )))
+                    .rhai()
+                }
+            };
+            let chart = Chart {
+                title: format!("{what} [{i}]"),
+                x_label: xl.into(),
+                y_label: format!("{what} ({})", unit(what)),
+                series: vec![Series::line(what, x, y)],
+                ..Chart::default()
+            };
+            let path = output::resolve(&env.out_dir, &o.req_str("file").rhai()?).rhai()?;
+            line_chart(&path, &chart).rhai()?;
+            Ok(path.display().to_string())
+        },
+    );
+}
