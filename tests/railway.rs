@@ -381,3 +381,70 @@ fn bench_31_vehicles() {
         r.iterations as f64 / (r.steps as f64 * 31.0)
     );
 }
+
+#[test]
+fn worn_wheel_jumps_to_flange_contact_through_two_point_contact() {
+    // Moving a worn wheelset towards the left rail, the left wheel's contact angle must
+    // grow from the tread's (≈ 1:20) to the flange's (near its 68° face). Pressed 0.1 mm
+    // into the rails (about a static wheel load), the wheel touches tread and flange at
+    // once over part of the way: two-point contact.
+    let m = worn_model();
+    let (_, _, g0) = m.geometry_at(0.0, 0.0).unwrap();
+    assert!(g0[0].1.abs() < 0.1, "centred contact angle {}", g0[0].1);
+    let mut two_point = 0;
+    let mut max_angle: f64 = 0.0;
+    let mut y = 0.0;
+    while y < 0.0093 {
+        let (z, roll, _) = m.geometry_at(y, 0.0).unwrap();
+        let mut c = stayrail::contact::WheelContact::default();
+        let q = [y, z - 1.0e-4, roll, 0.0];
+        m.wheel(1.0, &q, &[0.0; 4], 1.0, &RailState::default(), &mut c);
+        if c.patches[0].active && c.patches[1].active {
+            two_point += 1;
+        }
+        for p in c.patches.iter().filter(|p| p.active) {
+            max_angle = max_angle.max(p.angle.abs());
+        }
+        y += 5.0e-5;
+    }
+    println!(
+        "largest left contact angle {max_angle:.3} rad; two-point contact at {two_point} positions"
+    );
+    assert!(
+        two_point > 0,
+        "no two-point contact on the way to the flange"
+    );
+    assert!(
+        max_angle > 60f64.to_radians(),
+        "flange contact angle {max_angle}"
+    );
+}
+
+#[test]
+fn yawed_conical_wheelset_contact_point_leads_by_r_lambda_psi() {
+    // Trace line of a cone yawed by ψ: the contact point of each wheel moves along x by
+    // r tan δ sin ψ (ahead on one wheel, behind on the other), to first order r λ ψ.
+    let (lambda, r0) = (0.05, 0.45);
+    let m = conical_model(lambda, r0, 0.02);
+    let psi = 0.01;
+    let (z, roll, _) = m.geometry_at(0.0, psi).unwrap();
+    for (w, side) in [1.0, -1.0].into_iter().enumerate() {
+        let mut c = stayrail::contact::WheelContact::default();
+        m.wheel(
+            side,
+            &[0.0, z, roll, psi],
+            &[0.0; 4],
+            1.0,
+            &RailState::default(),
+            &mut c,
+        );
+        // lead of the contact point ahead of its wheel's centre on the yawed axle
+        let p = c.patches[0].point;
+        let l = [-psi.sin(), psi.cos()];
+        let eta = p[0] * l[0] + p[1] * l[1];
+        let x = p[0] - eta * l[0];
+        let expect = r0 * lambda * psi;
+        println!("wheel {w}: contact x {x:e} m vs r λ ψ = {expect:e}");
+        assert!((x.abs() / expect - 1.0).abs() < 0.05, "{x} vs {expect}");
+    }
+}

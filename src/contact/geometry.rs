@@ -601,21 +601,36 @@ impl ContactModel {
     pub fn geometry_at(&self, y: f64, yaw: f64) -> Result<(f64, f64, [PointGeometry; 2])> {
         let mut q = [y, 0.0, 0.0, yaw];
         let eps = 1.0e-6;
-        for _ in 0..60 {
-            let gl = self.min_gap(1.0, &q);
-            let gr = self.min_gap(-1.0, &q);
-            let (Some(gl), Some(gr)) = (gl, gr) else {
-                return Err(Error::input(format!(
+        let gaps = |q: &[f64; 4]| -> Result<[f64; 2]> {
+            match (self.min_gap(1.0, q), self.min_gap(-1.0, q)) {
+                (Some(l), Some(r)) => Ok([l + eps, r + eps]),
+                _ => Err(Error::input(format!(
                     "contact geometry: at y = {y} m a wheel runs off its rail"
-                )));
-            };
-            let (rl, rr) = (gl + eps, gr + eps);
-            if rl.abs().max(rr.abs()) < 1e-12 {
+                ))),
+            }
+        };
+        // Newton on (z, roll) with a finite-difference Jacobian (a flange contact makes the
+        // gap's roll derivative much larger than b0)
+        for _ in 0..60 {
+            let g = gaps(&q)?;
+            if g[0].abs().max(g[1].abs()) < 1e-12 {
                 break;
             }
-            // d gap / dz = 1, d gap_L / dφ ≈ +b0, d gap_R / dφ ≈ −b0
-            q[1] -= 0.5 * (rl + rr);
-            q[2] -= 0.5 * (rl - rr) / self.params.b0;
+            let h = 1e-7;
+            let mut j = [[0.0; 2]; 2];
+            for (c, k) in [1usize, 2].into_iter().enumerate() {
+                let mut qh = q;
+                qh[k] += h;
+                let gh = gaps(&qh)?;
+                j[0][c] = (gh[0] - g[0]) / h;
+                j[1][c] = (gh[1] - g[1]) / h;
+            }
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if det.abs() < 1e-12 {
+                break;
+            }
+            q[1] -= (j[1][1] * g[0] - j[0][1] * g[1]) / det;
+            q[2] -= (-j[1][0] * g[0] + j[0][0] * g[1]) / det;
         }
         let mut out = [(0.0, 0.0, 0.0); 2];
         for (w, side) in [1.0, -1.0].into_iter().enumerate() {
