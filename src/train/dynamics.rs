@@ -363,6 +363,12 @@ impl VehicleDynamics {
                 .iter()
                 .zip(&self.contacts[2 * w..2 * w + 2])
             {
+                let p = c.vertical();
+                if p > 0.0 {
+                    patches.push_str(&format!("; {side} wheel Q/P {:.2}", c.lateral().abs() / p));
+                } else {
+                    patches.push_str(&format!("; {side} wheel off the rail"));
+                }
                 for (name, p) in ["tread", "flange"].iter().zip(&c.patches) {
                     if p.active {
                         patches.push_str(&format!(
@@ -375,7 +381,8 @@ impl VehicleDynamics {
         }
         Err(Error::NoConvergence(format!(
             "vehicle step at t = {time:.6} s did not converge in {MAX_ITER} iterations (last \
-             correction {last:e}, largest motion at DOF {worst}: {}{patches}); reduce dt",
+             correction {last:e}, largest motion at DOF {worst}: {}{patches}); reduce dt, \
+             or, if a flange carries a large Q/P, the wheel is climbing it (derailment)",
             dof_name(worst)
         )))
     }
