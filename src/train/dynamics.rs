@@ -345,7 +345,8 @@ impl VehicleDynamics {
                 self.ut = u;
                 self.at = (u - self.u) * a0 - self.v * a2 - self.a * a3;
                 self.vt = self.v + (self.a * (1.0 - GAMMA) + self.at * GAMMA) * dt;
-                self.contact_forces(&u, &self.vt.clone(), speed, rails, &mut f);
+                // `contacts` hold the forces of the last iterate, less than TOL away
+                // (about k_Hertz · TOL ≈ 1 N): not worth one more evaluation
                 return Ok(());
             }
         }
@@ -435,5 +436,86 @@ pub fn dof_name(i: usize) -> String {
         5..=9 => format!("front bogie {}", BODY[i - 5]),
         10..=14 => format!("rear bogie {}", BODY[i - 10]),
         _ => format!("wheelset {} {}", (i - 15) / 4 + 1, WS[(i - 15) % 4]),
+    }
+}
+
+/// All vehicles of a train stepped together: the interface of the train–bridge coupling.
+/// Per step: [`TrainDynamics::axle_x`] gives where each wheelset is, the caller finds the
+/// rail state under each wheel, [`TrainDynamics::trial`] advances every vehicle and leaves
+/// the wheel–rail forces in each vehicle's `contacts` (the rails receive their opposites),
+/// possibly several times per step, then [`TrainDynamics::commit`] accepts the step.
+#[derive(Debug, Clone)]
+pub struct TrainDynamics {
+    /// The vehicles, front first.
+    pub vehicles: Vec<VehicleDynamics>,
+    /// Distance of each axle behind the train's front, m.
+    pub axles: Vec<f64>,
+}
+
+impl TrainDynamics {
+    /// Every vehicle of `train` at `speed` with step `dt`, in rolling equilibrium on a
+    /// perfect track, all sharing `contact`.
+    pub fn new(
+        train: &super::Train,
+        contact: Arc<ContactModel>,
+        speed: f64,
+        dt: f64,
+    ) -> Result<Self> {
+        let zero = [RailState::default(); NWHEELS];
+        let mut vehicles = Vec::with_capacity(train.vehicles.len());
+        for (i, p) in train.vehicles.iter().enumerate() {
+            let d = VehicleDynamics::new(p.clone(), contact.clone(), speed, dt, &zero)
+                .map_err(|e| Error::input(format!("vehicle {i}: {e}")))?;
+            vehicles.push(d);
+        }
+        Ok(TrainDynamics {
+            vehicles,
+            axles: train.axle_positions(),
+        })
+    }
+
+    /// Number of wheels (two per axle).
+    pub fn wheels(&self) -> usize {
+        NWHEELS * self.vehicles.len()
+    }
+
+    /// Position x of every axle when the train's front is at `front`, into `out`.
+    pub fn axle_x(&self, front: f64, out: &mut [f64]) {
+        for (o, a) in out.iter_mut().zip(&self.axles) {
+            *o = front - a;
+        }
+    }
+
+    /// Trial step of every vehicle for the rail states under its wheels (`rails`: one per
+    /// wheel, train order: axle 0 left, right, axle 1 …) at the end of the step.
+    pub fn trial(&mut self, rails: &[RailState], time: f64) -> Result<()> {
+        if rails.len() != self.wheels() {
+            return Err(Error::input(format!(
+                "train step: {} rail states for {} wheels",
+                rails.len(),
+                self.wheels()
+            )));
+        }
+        for (i, (d, r)) in self
+            .vehicles
+            .iter_mut()
+            .zip(rails.chunks_exact(NWHEELS))
+            .enumerate()
+        {
+            let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
+            d.trial(r, time)
+                .map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
+        }
+        Ok(())
+    }
+
+    /// Accept the trial step of every vehicle.
+    pub fn commit(&mut self) {
+        self.vehicles.iter_mut().for_each(VehicleDynamics::commit);
+    }
+
+    /// Forget the trial step of every vehicle.
+    pub fn revert(&mut self) {
+        self.vehicles.iter_mut().for_each(VehicleDynamics::revert);
     }
 }

@@ -2,7 +2,7 @@
 //! Newmark-beta with the irregularity as the rail state under each wheel, and the results
 //! of a running-safety and ride assessment.
 
-use super::dynamics::{VehicleDynamics, NWHEELS};
+use super::dynamics::{TrainDynamics, VehicleDynamics, NWHEELS};
 use super::vehicle::NWS;
 use super::Train;
 use crate::contact::{ContactModel, RailState};
@@ -146,14 +146,9 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
             )));
         }
     }
-    let axles = train.axle_positions();
-    let zero = [RailState::default(); NWHEELS];
-    let mut vehicles = Vec::with_capacity(train.vehicles.len());
-    for (i, p) in train.vehicles.iter().enumerate() {
-        let d = VehicleDynamics::new(p.clone(), opts.contact.clone(), v, dt, &zero)
-            .map_err(|e| Error::input(format!("run: vehicle {i}: {e}")))?;
-        vehicles.push(d);
-    }
+    let mut td = TrainDynamics::new(train, opts.contact.clone(), v, dt)
+        .map_err(|e| Error::input(format!("run: {e}")))?;
+    let vehicles = &td.vehicles;
     let nveh = vehicles.len();
     let nw = NWHEELS * nveh;
     let p_static: Vec<f64> = vehicles
@@ -176,7 +171,8 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
         iterations: 0,
         lead_in_time: opts.lead_in / v,
     };
-    let mut rails = [RailState::default(); NWHEELS];
+    let mut rails = vec![RailState::default(); td.wheels()];
+    let mut xs = vec![0.0; td.axles.len()];
     let record = |res: &mut RunResult, vehicles: &[VehicleDynamics], t: f64| {
         res.time.push(t);
         res.front.push(start + v * t);
@@ -189,20 +185,20 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
             res.ay[i].push(d.a[0] as f32);
         }
     };
-    record(&mut res, &vehicles, 0.0);
+    record(&mut res, &td.vehicles, 0.0);
     for n in 1..=steps {
         let t = n as f64 * dt;
-        let front = start + v * t;
         let w = fade(v * t, opts.lead_in, v);
-        for (i, d) in vehicles.iter_mut().enumerate() {
-            let mut xs = [0.0; NWS];
-            for (k, x) in xs.iter_mut().enumerate() {
-                *x = front - axles[NWS * i + k];
-            }
-            rails_at(opts.irregularity.as_deref(), &xs, v, w, &mut rails)?;
-            d.trial(&rails, t)
-                .map_err(|e| Error::NoConvergence(format!("run: vehicle {i}: {e}")))?;
-            d.commit();
+        td.axle_x(start + v * t, &mut xs);
+        for (x4, r8) in xs.chunks_exact(NWS).zip(rails.chunks_exact_mut(NWHEELS)) {
+            let x4: &[f64; NWS] = x4.try_into().expect("four axles per vehicle");
+            let r8: &mut [RailState; NWHEELS] = r8.try_into().expect("eight wheels per vehicle");
+            rails_at(opts.irregularity.as_deref(), x4, v, w, r8)?;
+        }
+        td.trial(&rails, t)
+            .map_err(|e| Error::NoConvergence(format!("run: {e}")))?;
+        td.commit();
+        for (i, d) in td.vehicles.iter().enumerate() {
             res.iterations += d.iterations;
             let pk = &mut res.peaks;
             for (j, c) in d.contacts.iter().enumerate() {
@@ -221,7 +217,7 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
             pk.body_lateral = pk.body_lateral.max(d.a[0].abs());
         }
         if n % every == 0 {
-            record(&mut res, &vehicles, t);
+            record(&mut res, &td.vehicles, t);
         }
     }
     Ok(res)
