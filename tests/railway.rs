@@ -322,7 +322,7 @@ fn cosine_dip_wheel_force_converges_as_dt_halves() {
                 distance: 30.0 - (train.length() - first_axle) + 2.0,
                 dt,
                 irregularity: Some(dip.clone()),
-                contact: worn_model(),
+                contacts: vec![worn_model()],
                 lead_in: 0.0,
                 record_dt: 2e-4,
             };
@@ -367,7 +367,7 @@ fn bench_31_vehicles() {
         distance: 50.0,
         dt: 5e-4,
         irregularity: Some(irr),
-        contact: worn_model(),
+        contacts: vec![worn_model(); 31],
         lead_in: 10.0,
         record_dt: 5e-3,
     };
@@ -447,4 +447,33 @@ fn yawed_conical_wheelset_contact_point_leads_by_r_lambda_psi() {
         println!("wheel {w}: contact x {x:e} m vs r λ ψ = {expect:e}");
         assert!((x.abs() / expect - 1.0).abs() < 0.05, "{x} vs {expect}");
     }
+}
+
+#[test]
+fn bad_script_input_gives_errors_that_name_the_problem() {
+    use stayrail::script::{create_engine, ScriptEnv};
+    let (engine, _) = create_engine(ScriptEnv::new(std::env::temp_dir(), None));
+    let err = |src: &str| engine.run(src).unwrap_err().to_string();
+    let e = err(r#"vehicle(#{ mc: 1.0 })"#);
+    assert!(
+        e.contains("missing key 'jcx'") && e.contains("accepted keys"),
+        "{e}"
+    );
+    let e =
+        err(r#"import "vehicles" as lib; let p = lib::c80().params(); p.kpz = -1.0; vehicle(p)"#);
+    assert!(e.contains("'kpz' must be >= 0"), "{e}");
+    let e = err(r#"irregularity(#{ spectrum: "fra9", seed: 1, length: 10.0 })"#);
+    assert!(e.contains("unknown spectrum 'fra9'"), "{e}");
+    let e =
+        err(r#"let i = irregularity(#{ spectrum: "fra5", seed: 1, length: 10.0 }); i.at(11.0)"#);
+    assert!(e.contains("outside the sample"), "{e}");
+    let e = err(
+        r#"import "vehicles" as lib; let i = irregularity(#{ spectrum: "fra5", seed: 1, length: 30.0 });
+           train([lib::c80()]).run(#{ speed: 20.0, distance: 50.0, dt: 0.001, irregularity: i })"#,
+    );
+    assert!(e.contains("beyond the irregularity sample"), "{e}");
+    let e = err(
+        r#"import "vehicles" as lib; train([lib::c80()]).run(#{ speed: 20.0, distance: 5.0, dt: 0.001, sped: 1 })"#,
+    );
+    assert!(e.contains("unknown key 'sped'"), "{e}");
 }

@@ -246,29 +246,29 @@ fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
     };
     // one contact model per distinct wheel (radius and tape-circle spacing)
     let mut models: Vec<((f64, f64), Arc<ContactModel>)> = Vec::new();
+    let mut contacts = Vec::with_capacity(tr.vehicles.len());
     for v in &tr.vehicles {
-        if !models.iter().any(|(k, _)| *k == (v.r0, v.b0)) {
-            let w = wheel.with_radius(v.r0)?;
-            let p = ContactParams {
-                r0: v.r0,
-                b0: v.b0,
-                ..params
-            };
-            models.push(((v.r0, v.b0), Arc::new(ContactModel::new(&w, &rail, p)?)));
+        let key = (v.r0, v.b0);
+        if let Some((_, m)) = models.iter().find(|(k, _)| *k == key) {
+            contacts.push(m.clone());
+            continue;
         }
-    }
-    if models.len() > 1 {
-        return Err(Error::input(
-            "run: vehicles with different wheel radii in one train are not supported yet; \
-             give all vehicles the same r0 and b0",
-        ));
+        let w = wheel.with_radius(v.r0)?;
+        let p = ContactParams {
+            r0: v.r0,
+            b0: v.b0,
+            ..params
+        };
+        let m = Arc::new(ContactModel::new(&w, &rail, p)?);
+        models.push((key, m.clone()));
+        contacts.push(m);
     }
     let opts = RunOptions {
         speed: o.req_pos("speed")?,
         distance: o.req_pos("distance")?,
         dt: o.req_pos("dt")?,
         irregularity,
-        contact: models[0].1.clone(),
+        contacts,
         lead_in: o.nonneg_or("lead_in", 20.0)?,
         record_dt: o.num_or("record_dt", 0.002)?,
     };

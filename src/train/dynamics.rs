@@ -454,17 +454,25 @@ pub struct TrainDynamics {
 
 impl TrainDynamics {
     /// Every vehicle of `train` at `speed` with step `dt`, in rolling equilibrium on a
-    /// perfect track, all sharing `contact`.
+    /// perfect track; `contacts` gives each vehicle's wheel–rail contact model (vehicles
+    /// with the same wheels share one).
     pub fn new(
         train: &super::Train,
-        contact: Arc<ContactModel>,
+        contacts: &[Arc<ContactModel>],
         speed: f64,
         dt: f64,
     ) -> Result<Self> {
+        if contacts.len() != train.vehicles.len() {
+            return Err(Error::input(format!(
+                "train step: {} contact models for {} vehicles",
+                contacts.len(),
+                train.vehicles.len()
+            )));
+        }
         let zero = [RailState::default(); NWHEELS];
         let mut vehicles = Vec::with_capacity(train.vehicles.len());
-        for (i, p) in train.vehicles.iter().enumerate() {
-            let d = VehicleDynamics::new(p.clone(), contact.clone(), speed, dt, &zero)
+        for (i, (p, c)) in train.vehicles.iter().zip(contacts).enumerate() {
+            let d = VehicleDynamics::new(p.clone(), c.clone(), speed, dt, &zero)
                 .map_err(|e| Error::input(format!("vehicle {i}: {e}")))?;
             vehicles.push(d);
         }

@@ -23,8 +23,8 @@ pub struct RunOptions {
     pub dt: f64,
     /// The track irregularity (`None`: a perfect track).
     pub irregularity: Option<Arc<Irregularity>>,
-    /// Wheel–rail contact.
-    pub contact: Arc<ContactModel>,
+    /// Wheel–rail contact of each vehicle.
+    pub contacts: Vec<Arc<ContactModel>>,
     /// Distance over which the irregularity is faded in from the start (smoothly), m.
     pub lead_in: f64,
     /// Interval between recorded samples, s (a multiple of dt is used).
@@ -146,7 +146,7 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
             )));
         }
     }
-    let mut td = TrainDynamics::new(train, opts.contact.clone(), v, dt)
+    let mut td = TrainDynamics::new(train, &opts.contacts, v, dt)
         .map_err(|e| Error::input(format!("run: {e}")))?;
     let vehicles = &td.vehicles;
     let nveh = vehicles.len();
