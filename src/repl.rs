@@ -666,9 +666,10 @@ mod tests {
         assert!(complete_word(&names, "x.whi", 5).1.is_empty());
         assert!(complete_word(&names, "let a = ", 8).1.is_empty());
         // The cursor may be inside the line.
-        let (at, words) = complete_word(&names, "pl(1)", 2);
-        assert_eq!(at, 0);
-        assert!(words.contains(&"plot".to_string()), "{words:?}");
+        assert_eq!(
+            complete_word(&names, "km(1)", 2),
+            (0, vec!["kmh".to_string()])
+        );
     }
 
     #[test]
