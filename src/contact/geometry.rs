@@ -117,6 +117,16 @@ fn slope_curvature(x: &[f64], y: &[f64], i: usize, half: usize) -> (f64, f64) {
     (d1, curv)
 }
 
+/// The pose terms of one wheel's trace line: side (+1 left), axle direction, wheelset
+/// centre, rail head reference point and the sine and cosine of the rail's roll.
+struct Frame {
+    side: f64,
+    l: [f64; 3],
+    c: [f64; 3],
+    origin: [f64; 2],
+    rail_sc: [f64; 2],
+}
+
 /// Where one contact search ended: fractional wheel-point index and its vertical gap.
 #[derive(Clone, Copy)]
 struct Hit {
@@ -253,22 +263,25 @@ impl ContactModel {
         Some((lerp(&self.rz), lerp(&self.rs), lerp(&self.rk)))
     }
 
-    /// The trace-line point of wheel point `i` (or fractional `(s, r, dr)`) and its gap.
-    /// Returns (P in track axes relative to the wheelset centre's x, gap, rail-frame
-    /// lateral coordinate mirrored to the left rail).
-    #[allow(clippy::too_many_arguments)]
-    fn trace(
-        &self,
-        side: f64,
-        q: &[f64; 4],
-        rail: &RailState,
-        s: f64,
-        r: f64,
-        drds: f64,
-    ) -> Option<([f64; 3], f64, f64)> {
+    /// The pose terms shared by every trace-line point of one wheel.
+    fn frame(&self, side: f64, q: &[f64; 4], rail: &RailState) -> Frame {
         let (sp, cp) = q[2].sin_cos();
         let (sy, cy) = q[3].sin_cos();
-        let l = [-cp * sy, cp * cy, sp];
+        let (sr, cr) = rail.roll.sin_cos();
+        Frame {
+            side,
+            l: [-cp * sy, cp * cy, sp],
+            c: [0.0, q[0], self.params.r0 + q[1] - self.z_ref],
+            origin: [side * self.rail_offset + rail.y, rail.z],
+            rail_sc: [sr, cr],
+        }
+    }
+
+    /// The trace-line point of a wheel profile point `(s, r, dr/ds)` and its gap.
+    /// Returns (P in track axes relative to the wheelset centre's x, gap, rail-frame
+    /// lateral coordinate mirrored to the left rail).
+    fn trace(&self, f: &Frame, s: f64, r: f64, drds: f64) -> Option<([f64; 3], f64, f64)> {
+        let (side, l, c) = (f.side, f.l, f.c);
         let eta = side * (self.params.b0 + s);
         let rp = side * drds; // dR/dη
         let lx2 = l[0] * l[0];
@@ -283,16 +296,15 @@ impl ContactModel {
             (-rp * lx2 * l[1] + m * l[2]) / d,
             (-rp * lx2 * l[2] - m * l[1]) / d,
         ];
-        let c = [0.0, q[0], self.params.r0 + q[1] - self.z_ref];
         let p = [
             c[0] + eta * l[0] + r * u[0],
             c[1] + eta * l[1] + r * u[1],
             c[2] + eta * l[2] + r * u[2],
         ];
         // into the rail's frame: translate to its head reference, rotate by −roll, mirror
-        let dyv = p[1] - (side * self.rail_offset + rail.y);
-        let dzv = p[2] - rail.z;
-        let (sr, cr) = rail.roll.sin_cos();
+        let dyv = p[1] - f.origin[0];
+        let dzv = p[2] - f.origin[1];
+        let [sr, cr] = f.rail_sc;
         let yr = dyv * cr + dzv * sr;
         let zr = -dyv * sr + dzv * cr;
         let ym = side * yr;
@@ -314,8 +326,9 @@ impl ContactModel {
         hi: usize,
         start: usize,
     ) -> Option<Hit> {
+        let fr = self.frame(side, q, rail);
         let g = |i: usize| {
-            self.trace(side, q, rail, self.ws[i], self.wr[i], self.wd[i])
+            self.trace(&fr, self.ws[i], self.wr[i], self.wd[i])
                 .map(|t| t.1)
         };
         let walk = |i0: usize, g0: f64| {
@@ -380,10 +393,10 @@ impl ContactModel {
         lo: usize,
         hi: usize,
     ) -> Option<Hit> {
+        let fr = self.frame(side, q, rail);
         let mut best: Option<Hit> = None;
         for i in lo..hi {
-            if let Some((_, gap, _)) = self.trace(side, q, rail, self.ws[i], self.wr[i], self.wd[i])
-            {
+            if let Some((_, gap, _)) = self.trace(&fr, self.ws[i], self.wr[i], self.wd[i]) {
                 if best.is_none_or(|b| gap < b.gap) {
                     best = Some(Hit { i, gap });
                 }
@@ -456,9 +469,10 @@ impl ContactModel {
         hit: Hit,
         out: &mut ContactPatch,
     ) {
+        let fr = self.frame(side, q, rail);
         let i = hit.i;
         let g = |j: usize| {
-            self.trace(side, q, rail, self.ws[j], self.wr[j], self.wd[j])
+            self.trace(&fr, self.ws[j], self.wr[j], self.wd[j])
                 .map_or(f64::INFINITY, |t| t.1)
         };
         let (gm, g0, gp) = (g(i - 1), hit.gap, g(i + 1));
@@ -480,7 +494,7 @@ impl ContactModel {
             lerp(&self.wd),
             lerp(&self.wk),
         );
-        let Some((p, gap, ym)) = self.trace(side, q, rail, s, r, drds) else {
+        let Some((p, gap, ym)) = self.trace(&fr, s, r, drds) else {
             return;
         };
         let Some((_, slope_l, kr)) = self.rail_at(ym) else {
@@ -587,9 +601,9 @@ impl ContactModel {
 
     /// Smallest vertical gap of the wheel on `side` over its whole profile.
     fn min_gap(&self, side: f64, q: &[f64; 4]) -> Option<f64> {
-        let rail = RailState::default();
+        let fr = self.frame(side, q, &RailState::default());
         (0..self.ws.len())
-            .filter_map(|i| self.trace(side, q, &rail, self.ws[i], self.wr[i], self.wd[i]))
+            .filter_map(|i| self.trace(&fr, self.ws[i], self.wr[i], self.wd[i]))
             .map(|t| t.1)
             .min_by(f64::total_cmp)
     }
