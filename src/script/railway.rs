@@ -736,6 +736,21 @@ print(irr.rail(20.0, "right"));"#,
     );
 
     api.reg(
+        "verified",
+        doc(
+            "irr.verified() -> bool",
+            "Whether the sample's spectrum parameters were checked against a published value: \
+             false for FRA classes 1-4 (standard literature values not found in a readable \
+             source), true for the others and for deterministic shapes.",
+            r#"let irr = irregularity(#{ spectrum: "fra3", seed: 1, length: 100.0 });
+print(irr.verified());"#,
+        ),
+    )
+    .register_into_engine(api.engine, |irr: &mut Arc<Irregularity>| -> bool {
+        irr.spectrum.is_none_or(|s| s.verified())
+    });
+
+    api.reg(
         "psd",
         doc(
             "irr.psd(#{ component, segment }) -> #{ f, estimate, target }",
