@@ -6,15 +6,17 @@
 //! model and own only workspace), `plot` draws PNG reports, and `script` is the only place
 //! that knows Rhai.
 
+pub mod contact;
 pub mod error;
 pub mod interrupt;
+pub mod model;
 pub mod output;
 pub mod plot;
 pub mod repl;
 pub mod results;
 pub mod script;
-
-pub use error::{Error, Result};
-pub mod model;
 pub mod solve;
 pub mod track;
+pub mod train;
+
+pub use error::{Error, Result};

@@ -9,6 +9,7 @@ pub mod modal_api;
 pub mod model_api;
 pub mod opts;
 pub mod plot_api;
+pub mod railway;
 pub mod run;
 pub mod track_api;
 pub mod transient_api;
@@ -186,6 +187,7 @@ fn register_all(api: &mut Api) {
     transient_api::register(api);
     track_api::register(api);
     plot_api::register(api);
+    railway::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

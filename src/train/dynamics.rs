@@ -1,0 +1,529 @@
+//! One vehicle integrated in time by Newmark-beta (average acceleration), with the
+//! wheel–rail contact forces evaluated from the rail state under each wheel.
+//!
+//! The step protocol serves both the rigid track and the coupled train–bridge loop:
+//! [`VehicleDynamics::trial`] advances a trial state from the committed one for given rail
+//! states at the end of the step (it may be called repeatedly within a step, each call
+//! starting again from the committed state) and leaves the wheel–rail forces in
+//! [`VehicleDynamics::contacts`]; [`VehicleDynamics::commit`] accepts the trial state.
+//! Nothing is allocated per step.
+
+use super::vehicle::{wheelset_dof, VehicleParams, NDOF, NWS};
+use crate::contact::{ContactModel, RailState, WheelContact};
+use crate::{Error, Result};
+use nalgebra::{SMatrix, SVector};
+use std::sync::Arc;
+
+type Mat = SMatrix<f64, NDOF, NDOF>;
+type Vec31 = SVector<f64, NDOF>;
+
+/// Newmark average-acceleration constants (β = 1/4, γ = 1/2: unconditionally stable, no
+/// numerical damping).
+const BETA: f64 = 0.25;
+const GAMMA: f64 = 0.5;
+
+/// Number of wheels of a vehicle (left and right of each wheelset).
+pub const NWHEELS: usize = 2 * NWS;
+
+/// A vehicle in motion: matrices, committed and trial states, contact forces.
+#[derive(Debug, Clone)]
+pub struct VehicleDynamics {
+    /// The vehicle.
+    pub params: VehicleParams,
+    contact: Arc<ContactModel>,
+    m: Vec31,
+    c: Mat,
+    k: Mat,
+    gravity: Vec31,
+    kinv: Mat,
+    dt: f64,
+    speed: f64,
+    /// Committed displacement, velocity, acceleration (from the undeformed, just-touching
+    /// position).
+    pub u: Vec31,
+    /// Committed velocity.
+    pub v: Vec31,
+    /// Committed acceleration.
+    pub a: Vec31,
+    /// Trial displacement.
+    pub ut: Vec31,
+    /// Trial velocity.
+    pub vt: Vec31,
+    /// Trial acceleration.
+    pub at: Vec31,
+    /// Wheel–rail contacts of the trial state, wheels ordered (wheelset 0 left, right,
+    /// wheelset 1 left, …).
+    pub contacts: [WheelContact; NWHEELS],
+    committed_contacts: [WheelContact; NWHEELS],
+    committed_rails: [RailState; NWHEELS],
+    trial_rails: [RailState; NWHEELS],
+    /// Newton iterations of the last trial.
+    pub iterations: usize,
+    /// How many times the iteration matrix was rebuilt because Newton converged slowly.
+    pub refactors: usize,
+    /// How many steps had to be split into sub-steps.
+    pub substeps: usize,
+}
+
+/// A Newton correction below this is converged (m or rad): 1 nm against contact
+/// compressions of about 0.1 mm.
+const TOL: f64 = 1.0e-9;
+const MAX_ITER: usize = 60;
+/// After this many iterations, rebuild the iteration matrix at the current state at every
+/// iteration (full Newton) until it converges.
+const REFACTOR_AFTER: usize = 12;
+
+impl VehicleDynamics {
+    /// Set up `params` running at `speed` (m/s, > 0) with step `dt` on the contact model,
+    /// in static equilibrium on the rails `rails` (one state per wheel).
+    pub fn new(
+        params: VehicleParams,
+        contact: Arc<ContactModel>,
+        speed: f64,
+        dt: f64,
+        rails: &[RailState; NWHEELS],
+    ) -> Result<Self> {
+        params.validate()?;
+        if !(speed > 0.0 && speed.is_finite()) {
+            return Err(Error::input(format!(
+                "run: speed must be > 0 m/s, got {speed}"
+            )));
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(Error::input(format!("run: dt must be > 0 s, got {dt}")));
+        }
+        let mats = params.matrices();
+        let m = Vec31::from_column_slice(&mats.m);
+        let gravity = Vec31::from_column_slice(&params.gravity());
+        let mut d = VehicleDynamics {
+            params,
+            contact,
+            m,
+            c: mats.c,
+            k: mats.k,
+            gravity,
+            kinv: Mat::zeros(),
+            dt,
+            speed,
+            u: Vec31::zeros(),
+            v: Vec31::zeros(),
+            a: Vec31::zeros(),
+            ut: Vec31::zeros(),
+            vt: Vec31::zeros(),
+            at: Vec31::zeros(),
+            contacts: [WheelContact::default(); NWHEELS],
+            committed_contacts: [WheelContact::default(); NWHEELS],
+            committed_rails: *rails,
+            trial_rails: *rails,
+            iterations: 0,
+            refactors: 0,
+            substeps: 0,
+        };
+        d.equilibrate(rails)?;
+        let (u, v) = (d.u, d.v);
+        d.factor_at(&u, &v, rails)?;
+        Ok(d)
+    }
+
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Wheel–rail generalized forces of state (u, v) into `f` (only wheelset DOFs).
+    fn contact_forces(
+        &mut self,
+        u: &Vec31,
+        v: &Vec31,
+        speed: f64,
+        rails: &[RailState; NWHEELS],
+        f: &mut Vec31,
+    ) {
+        f.fill(0.0);
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            let q = [u[i], u[i + 1], u[i + 2], u[i + 3]];
+            let qd = [v[i], v[i + 1], v[i + 2], v[i + 3]];
+            let pair: &mut [WheelContact; 2] = (&mut self.contacts[2 * w..2 * w + 2])
+                .try_into()
+                .expect("two wheels per wheelset");
+            let r = [rails[2 * w], rails[2 * w + 1]];
+            let g = self.contact.wheelset(&q, &qd, speed, &r, pair);
+            for (k, gk) in g.iter().enumerate() {
+                f[i + k] = *gk;
+            }
+        }
+    }
+
+    /// Rolling equilibrium under gravity on `rails`: the DOF velocities are zero but the
+    /// wheels roll at the running speed, so the contact forces include the creep forces of
+    /// the contact geometry (spin, rolling-radius difference). Modified Newton with the
+    /// suspension stiffness plus the Hertz stiffness at the static load.
+    fn equilibrate(&mut self, rails: &[RailState; NWHEELS]) -> Result<()> {
+        let p0 = self.params.total_mass() * super::GRAVITY / NWHEELS as f64;
+        let g = crate::contact::hertz::zhai_constant(
+            crate::contact::profile::TreadKind::Conical,
+            self.params.r0,
+        );
+        let kh = 1.5 * p0.powf(1.0 / 3.0) / g;
+        let mut kt = self.k;
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            kt[(i, i)] += 1.0e7; // lateral: the contact angles hold it; this only regularises
+            kt[(i + 1, i + 1)] += 2.0 * kh;
+            kt[(i + 2, i + 2)] += 2.0 * kh * self.params.b0 * self.params.b0;
+            kt[(i + 3, i + 3)] += 1.0e7;
+        }
+        let kinv = kt.try_inverse().ok_or_else(|| {
+            Error::input("vehicle: the static stiffness is singular (a motion is not held)")
+        })?;
+        let mut u = Vec31::zeros();
+        // start from the wheels compressed by the static load
+        let d0 = crate::contact::hertz::compression(p0, g);
+        for w in 0..NWS {
+            u[wheelset_dof(w) + 1] = -d0;
+        }
+        let mut f = Vec31::zeros();
+        let zero = Vec31::zeros();
+        let mut res_norm = f64::INFINITY;
+        for _ in 0..400 {
+            self.contact_forces(&u, &zero, self.speed, rails, &mut f);
+            let r = self.gravity + f - self.k * u;
+            let du = kinv * r;
+            u += du;
+            res_norm = du.amax();
+            if res_norm < 1e-13 {
+                break;
+            }
+        }
+        if res_norm.is_nan() || res_norm >= 1e-9 {
+            return Err(Error::NoConvergence(format!(
+                "vehicle: no static equilibrium on the rails (last correction {res_norm:e} m)"
+            )));
+        }
+        self.u = u;
+        self.ut = u;
+        self.contact_forces(&u, &zero, self.speed, rails, &mut f);
+        self.a = (self.gravity + f - self.k * u).component_div(&self.m);
+        self.at = self.a;
+        self.committed_contacts = self.contacts;
+        Ok(())
+    }
+
+    /// Effective matrix of the modified Newton iteration, inverted: K + a0 M + a1 C plus
+    /// the tangent of the wheel–rail forces of each wheelset (stiffness −∂F/∂q and damping
+    /// −∂F/∂q̇, by central differences) at the state `(u, v)` on `rails`.
+    fn factor_at(&mut self, u: &Vec31, v: &Vec31, rails: &[RailState; NWHEELS]) -> Result<()> {
+        let a0 = 1.0 / (BETA * self.dt * self.dt);
+        let a1 = GAMMA / (BETA * self.dt);
+        let mut ke = self.k + self.c * a1;
+        for i in 0..NDOF {
+            ke[(i, i)] += a0 * self.m[i];
+        }
+        let mut pair = [WheelContact::default(); 2];
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            let r = [rails[2 * w], rails[2 * w + 1]];
+            let q = [u[i], u[i + 1], u[i + 2], u[i + 3]];
+            let qd = [v[i], v[i + 1], v[i + 2], v[i + 3]];
+            pair.copy_from_slice(&self.contacts[2 * w..2 * w + 2]);
+            for j in 0..4 {
+                for (h, scale) in [(1.0e-7, 1.0), (1.0e-5, a1)] {
+                    let (mut qp, mut qm, mut dp, mut dm) = (q, q, qd, qd);
+                    if scale == 1.0 {
+                        qp[j] += h;
+                        qm[j] -= h;
+                    } else {
+                        dp[j] += h;
+                        dm[j] -= h;
+                    }
+                    let fp = self.contact.wheelset(&qp, &dp, self.speed, &r, &mut pair);
+                    let fm = self.contact.wheelset(&qm, &dm, self.speed, &r, &mut pair);
+                    for k in 0..4 {
+                        ke[(i + k, i + j)] -= scale * (fp[k] - fm[k]) / (2.0 * h);
+                    }
+                }
+            }
+        }
+        self.kinv = ke
+            .try_inverse()
+            .ok_or_else(|| Error::input("vehicle: the effective stiffness matrix is singular"))?;
+        Ok(())
+    }
+
+    /// Advance a trial state from the committed one to the end of the step, for the rail
+    /// states `rails` (one per wheel) at that time. Leaves the contact forces in
+    /// [`Self::contacts`]. `time` only names the step in errors. When Newton fails (a wheel
+    /// lifting off and landing, a flange striking), the step is split into 2, 4, then 8
+    /// sub-steps with the rail states interpolated linearly from the committed ones.
+    pub fn trial(&mut self, rails: &[RailState; NWHEELS], time: f64) -> Result<()> {
+        let first = self.step(rails, time);
+        if first.is_ok() {
+            self.trial_rails = *rails;
+            return first;
+        }
+        let dt = self.dt;
+        let saved = (self.u, self.v, self.a, self.committed_contacts);
+        let mut result = first;
+        for n in [2usize, 4, 8] {
+            self.dt = dt / n as f64;
+            let (u, v) = (self.u, self.v);
+            let from = self.committed_rails;
+            result = self.factor_at(&u, &v, &from).and_then(|_| {
+                for j in 1..=n {
+                    let w = j as f64 / n as f64;
+                    let mut r = from;
+                    for (k, rk) in r.iter_mut().enumerate() {
+                        let (a, b) = (from[k], rails[k]);
+                        let l = |x: f64, y: f64| x + w * (y - x);
+                        *rk = RailState {
+                            y: l(a.y, b.y),
+                            z: l(a.z, b.z),
+                            roll: l(a.roll, b.roll),
+                            vy: l(a.vy, b.vy),
+                            vz: l(a.vz, b.vz),
+                            vroll: l(a.vroll, b.vroll),
+                        };
+                    }
+                    self.step(&r, time - dt + w * dt)?;
+                    if j < n {
+                        self.commit_inner();
+                    }
+                }
+                Ok(())
+            });
+            // the sub-steps' end is the trial state; the committed state is the step's start
+            let trial = (self.ut, self.vt, self.at, self.contacts);
+            (self.u, self.v, self.a, self.committed_contacts) = saved;
+            (self.ut, self.vt, self.at, self.contacts) = trial;
+            if result.is_ok() {
+                self.substeps += 1;
+                break;
+            }
+        }
+        self.dt = dt;
+        let (u, v) = (self.u, self.v);
+        let from = self.committed_rails;
+        self.factor_at(&u, &v, &from)?;
+        self.trial_rails = *rails;
+        result
+    }
+
+    /// One Newmark step of `self.dt` from the committed state, by modified Newton.
+    fn step(&mut self, rails: &[RailState; NWHEELS], time: f64) -> Result<()> {
+        let dt = self.dt;
+        let a0 = 1.0 / (BETA * dt * dt);
+        let a2 = 1.0 / (BETA * dt);
+        let a3 = 1.0 / (2.0 * BETA) - 1.0;
+        self.contacts = self.committed_contacts;
+        let mut u = self.u + self.v * dt + self.a * (0.5 * dt * dt);
+        let mut f = Vec31::zeros();
+        let mut last = f64::INFINITY;
+        for it in 0..MAX_ITER {
+            let acc = (u - self.u) * a0 - self.v * a2 - self.a * a3;
+            let vel = self.v + (self.a * (1.0 - GAMMA) + acc * GAMMA) * dt;
+            let speed = self.speed;
+            self.contact_forces(&u, &vel, speed, rails, &mut f);
+            let r = self.gravity + f - self.m.component_mul(&acc) - self.c * vel - self.k * u;
+            let du = self.kinv * r;
+            u += du;
+            last = du.amax();
+            if !last.is_finite() {
+                break;
+            }
+            if it >= REFACTOR_AFTER {
+                // converging slowly: the contact state has moved away from the tangent
+                let vel = self.v
+                    + (self.a * (1.0 - GAMMA)
+                        + ((u - self.u) * a0 - self.v * a2 - self.a * a3) * GAMMA)
+                        * dt;
+                self.factor_at(&u, &vel, rails)?;
+                self.refactors += 1;
+            }
+            if last < TOL {
+                self.iterations = it + 1;
+                self.ut = u;
+                self.at = (u - self.u) * a0 - self.v * a2 - self.a * a3;
+                self.vt = self.v + (self.a * (1.0 - GAMMA) + self.at * GAMMA) * dt;
+                // `contacts` hold the forces of the last iterate, less than TOL away
+                // (about k_Hertz · TOL ≈ 1 N): not worth one more evaluation
+                return Ok(());
+            }
+        }
+        let worst = (0..NDOF)
+            .max_by(|&i, &j| {
+                (u[i] - self.u[i])
+                    .abs()
+                    .total_cmp(&(u[j] - self.u[j]).abs())
+            })
+            .unwrap_or(0);
+        let mut patches = String::new();
+        if worst >= 15 {
+            let w = (worst - 15) / 4;
+            for (side, c) in ["left", "right"]
+                .iter()
+                .zip(&self.contacts[2 * w..2 * w + 2])
+            {
+                let p = c.vertical();
+                if p > 0.0 {
+                    patches.push_str(&format!("; {side} wheel Q/P {:.2}", c.lateral().abs() / p));
+                } else {
+                    patches.push_str(&format!("; {side} wheel off the rail"));
+                }
+                for (name, p) in ["tread", "flange"].iter().zip(&c.patches) {
+                    if p.active {
+                        patches.push_str(&format!(
+                            "; {side} {name}: N {:.0} N at y {:.4} m, angle {:.3} rad",
+                            p.normal_force, p.point[1], p.angle
+                        ));
+                    }
+                }
+            }
+        }
+        Err(Error::NoConvergence(format!(
+            "vehicle step at t = {time:.6} s did not converge in {MAX_ITER} iterations (last \
+             correction {last:e}, largest motion at DOF {worst}: {}{patches}); reduce dt, \
+             or, if a flange carries a large Q/P, the wheel is climbing it (derailment)",
+            dof_name(worst)
+        )))
+    }
+
+    /// Replace the committed state by displacements `u` and velocities `v` (e.g. an
+    /// initial disturbance), with the acceleration that the equations of motion give on
+    /// `rails`.
+    pub fn set_state(&mut self, u: &[f64; NDOF], v: &[f64; NDOF], rails: &[RailState; NWHEELS]) {
+        self.u = Vec31::from_column_slice(u);
+        self.v = Vec31::from_column_slice(v);
+        let (uu, vv) = (self.u, self.v);
+        let mut f = Vec31::zeros();
+        self.contacts = [WheelContact::default(); NWHEELS];
+        self.contact_forces(&uu, &vv, self.speed, rails, &mut f);
+        self.a = (self.gravity + f - self.c * vv - self.k * uu).component_div(&self.m);
+        self.committed_contacts = self.contacts;
+        self.committed_rails = *rails;
+        self.revert();
+    }
+
+    /// Accept the trial state.
+    pub fn commit(&mut self) {
+        self.commit_inner();
+        self.committed_rails = self.trial_rails;
+    }
+
+    fn commit_inner(&mut self) {
+        self.u = self.ut;
+        self.v = self.vt;
+        self.a = self.at;
+        self.committed_contacts = self.contacts;
+    }
+
+    /// Forget the trial state (the next [`Self::trial`] starts from the committed one).
+    pub fn revert(&mut self) {
+        self.ut = self.u;
+        self.vt = self.v;
+        self.at = self.a;
+        self.contacts = self.committed_contacts;
+        self.trial_rails = self.committed_rails;
+    }
+}
+
+/// Name of vehicle DOF `i`, e.g. "wheelset 2 yaw".
+pub fn dof_name(i: usize) -> String {
+    const BODY: [&str; 5] = ["sway", "bounce", "roll", "pitch", "yaw"];
+    const WS: [&str; 4] = ["lateral", "vertical", "roll", "yaw"];
+    match i {
+        0..=4 => format!("car body {}", BODY[i]),
+        5..=9 => format!("front bogie {}", BODY[i - 5]),
+        10..=14 => format!("rear bogie {}", BODY[i - 10]),
+        _ => format!("wheelset {} {}", (i - 15) / 4 + 1, WS[(i - 15) % 4]),
+    }
+}
+
+/// All vehicles of a train stepped together: the interface of the train–bridge coupling.
+/// Per step: [`TrainDynamics::axle_x`] gives where each wheelset is, the caller finds the
+/// rail state under each wheel, [`TrainDynamics::trial`] advances every vehicle and leaves
+/// the wheel–rail forces in each vehicle's `contacts` (the rails receive their opposites),
+/// possibly several times per step, then [`TrainDynamics::commit`] accepts the step.
+#[derive(Debug, Clone)]
+pub struct TrainDynamics {
+    /// The vehicles, front first.
+    pub vehicles: Vec<VehicleDynamics>,
+    /// Distance of each axle behind the train's front, m.
+    pub axles: Vec<f64>,
+}
+
+impl TrainDynamics {
+    /// Every vehicle of `train` at `speed` with step `dt`, in rolling equilibrium on a
+    /// perfect track; `contacts` gives each vehicle's wheel–rail contact model (vehicles
+    /// with the same wheels share one).
+    pub fn new(
+        train: &super::Train,
+        contacts: &[Arc<ContactModel>],
+        speed: f64,
+        dt: f64,
+    ) -> Result<Self> {
+        if contacts.len() != train.vehicles.len() {
+            return Err(Error::input(format!(
+                "train step: {} contact models for {} vehicles",
+                contacts.len(),
+                train.vehicles.len()
+            )));
+        }
+        let zero = [RailState::default(); NWHEELS];
+        let mut vehicles = Vec::with_capacity(train.vehicles.len());
+        for (i, (p, c)) in train.vehicles.iter().zip(contacts).enumerate() {
+            let d = VehicleDynamics::new(p.clone(), c.clone(), speed, dt, &zero)
+                .map_err(|e| Error::input(format!("vehicle {i}: {e}")))?;
+            vehicles.push(d);
+        }
+        Ok(TrainDynamics {
+            vehicles,
+            axles: train.axle_positions(),
+        })
+    }
+
+    /// Number of wheels (two per axle).
+    pub fn wheels(&self) -> usize {
+        NWHEELS * self.vehicles.len()
+    }
+
+    /// Position x of every axle when the train's front is at `front`, into `out`.
+    pub fn axle_x(&self, front: f64, out: &mut [f64]) {
+        for (o, a) in out.iter_mut().zip(&self.axles) {
+            *o = front - a;
+        }
+    }
+
+    /// Trial step of every vehicle for the rail states under its wheels (`rails`: one per
+    /// wheel, train order: axle 0 left, right, axle 1 …) at the end of the step.
+    pub fn trial(&mut self, rails: &[RailState], time: f64) -> Result<()> {
+        if rails.len() != self.wheels() {
+            return Err(Error::input(format!(
+                "train step: {} rail states for {} wheels",
+                rails.len(),
+                self.wheels()
+            )));
+        }
+        for (i, (d, r)) in self
+            .vehicles
+            .iter_mut()
+            .zip(rails.chunks_exact(NWHEELS))
+            .enumerate()
+        {
+            let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
+            d.trial(r, time)
+                .map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
+        }
+        Ok(())
+    }
+
+    /// Accept the trial step of every vehicle.
+    pub fn commit(&mut self) {
+        self.vehicles.iter_mut().for_each(VehicleDynamics::commit);
+    }
+
+    /// Forget the trial step of every vehicle.
+    pub fn revert(&mut self) {
+        self.vehicles.iter_mut().for_each(VehicleDynamics::revert);
+    }
+}
