@@ -1,7 +1,7 @@
 //! The Rhai engine: one [`create_engine`] serves the REPL, the script runner and the tests.
 //!
 //! Each area of the program registers its script names in its own submodule through
-//! [`Api::add`], which records a documentation entry (signature, text and a runnable example)
+//! [`Api::reg`], which records a documentation entry (signature, text and a runnable example)
 //! next to the registration, so that `help("name")`, `stayrail doc` and the test that runs
 //! every example all read the same list.
 
