@@ -5,6 +5,7 @@
 //! [`State`]; matrices and factorisations live in their own workspaces.
 
 pub mod assembly;
+pub mod beamline;
 pub mod dofs;
 pub mod eigen;
 pub mod linear;

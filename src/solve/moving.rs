@@ -18,12 +18,11 @@
 //! are small, so the current frame would change the result only at second order.
 //! Axles before the first node or past the last node carry nothing.
 
-use crate::model::element::vec3::{norm, sub, M3};
-use crate::model::{ElementDef, Model};
+use super::beamline::BeamLine;
+use crate::model::Model;
 use crate::solve::assembly::NodeVec;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 
 /// A train of vertical axle loads: each load (N, downwards) and its distance behind the
 /// first axle (m).
@@ -93,40 +92,20 @@ pub struct MovingLoad {
     pub start: f64,
 }
 
-/// One beam element of a prepared path.
-#[derive(Debug, Clone, Copy)]
-struct Segment {
-    /// The element's own end nodes (its node order, not necessarily the path's).
-    nodes: [usize; 2],
-    /// Does the path run from the element's second node to its first?
-    reversed: bool,
-    /// Length as built (m).
-    length: f64,
-    /// Element frame as built (columns: local x, y, z).
-    frame: M3<f64>,
-}
-
 /// A moving load bound to a model: the path resolved into beam elements.
 #[derive(Debug, Clone)]
 pub struct MovingPath {
     axles: AxleLoads,
     speed: f64,
     start: f64,
-    segments: Vec<Segment>,
-    /// Path coordinate of each path node (m), starting at 0.
-    stations: Vec<f64>,
+    /// The path as a beam line (shape functions, consistent loads).
+    line: BeamLine,
 }
 
 impl MovingPath {
     /// Resolve `m.path` into the beam elements of `model`.
     pub fn new(model: &Model, m: &MovingLoad) -> Result<Self> {
         let ctx = "moving load";
-        if m.path.len() < 2 {
-            return Err(Error::input(format!(
-                "{ctx}: 'path' needs at least two node ids (got {})",
-                m.path.len()
-            )));
-        }
         if !(m.speed.is_finite() && m.speed >= 0.0) {
             return Err(Error::input(format!(
                 "{ctx}: 'speed' must be >= 0 (m/s), got {}",
@@ -139,49 +118,18 @@ impl MovingPath {
                 m.start
             )));
         }
-        for &n in &m.path {
-            model.check_node(ctx, n)?;
-        }
-        let mut beams: HashMap<(usize, usize), usize> = HashMap::new();
-        for (id, e) in model.elements.iter().enumerate() {
-            if let ElementDef::Beam { nodes: [a, b], .. } = e {
-                beams.entry((*a.min(b), *a.max(b))).or_insert(id);
-            }
-        }
-        let mut segments = Vec::with_capacity(m.path.len() - 1);
-        let mut stations = Vec::with_capacity(m.path.len());
-        stations.push(0.0);
-        for w in m.path.windows(2) {
-            let (p, q) = (w[0], w[1]);
-            let Some(&id) = beams.get(&(p.min(q), p.max(q))) else {
-                return Err(Error::input(format!(
-                    "{ctx}: path nodes {p} and {q} are not joined by a beam element; the path must follow a beam line node by node"
-                )));
-            };
-            let ElementDef::Beam { nodes, frame, .. } = &model.elements[id] else {
-                unreachable!("the map holds beams only")
-            };
-            let length = norm(&sub(&model.nodes[q], &model.nodes[p]));
-            segments.push(Segment {
-                nodes: *nodes,
-                reversed: nodes[0] != p,
-                length,
-                frame: *frame,
-            });
-            stations.push(stations.last().copied().unwrap_or(0.0) + length);
-        }
+        let line = BeamLine::new(model, &m.path, ctx)?;
         Ok(MovingPath {
             axles: m.axles.clone(),
             speed: m.speed,
             start: m.start,
-            segments,
-            stations,
+            line,
         })
     }
 
     /// Length of the path (m).
     pub fn length(&self) -> f64 {
-        self.stations.last().copied().unwrap_or(0.0)
+        self.line.length()
     }
 
     /// Path coordinate of axle `i` at time `t` (m).
@@ -197,47 +145,10 @@ impl MovingPath {
     /// Add the nodal forces and moments of every axle on the path at time `t` into
     /// `fnode` (node space, global axes).
     pub fn add_forces(&self, t: f64, fnode: &mut [NodeVec]) {
-        let total = self.length();
         for (i, &p) in self.axles.loads.iter().enumerate() {
-            let s = self.position(i, t);
-            if !(0.0..=total).contains(&s) {
-                continue;
-            }
-            // The segment holding s: the last station ≤ s (the final node belongs to the last).
-            let k = (self.stations.partition_point(|&x| x <= s) - 1).min(self.segments.len() - 1);
-            let seg = &self.segments[k];
-            let along = ((s - self.stations[k]) / seg.length).clamp(0.0, 1.0);
-            let xi = if seg.reversed { 1.0 - along } else { along };
-            add_point_load(seg, xi, &[0.0, 0.0, -p], fnode);
-        }
-    }
-}
-
-/// Equivalent nodal loads of the point load `g` (global) at element coordinate `xi` of
-/// `seg`, added into `fnode`.
-fn add_point_load(seg: &Segment, xi: f64, g: &[f64; 3], fnode: &mut [NodeVec]) {
-    let r = &seg.frame;
-    let l = seg.length;
-    // Local components: p_j = (column j of the frame) · g.
-    let p: [f64; 3] = std::array::from_fn(|j| r[0][j] * g[0] + r[1][j] * g[1] + r[2][j] * g[2]);
-    let (x2, x3) = (xi * xi, xi * xi * xi);
-    let n1 = 1.0 - 3.0 * x2 + 2.0 * x3;
-    let n2 = l * (xi - 2.0 * x2 + x3);
-    let n3 = 3.0 * x2 - 2.0 * x3;
-    let n4 = l * (x3 - x2);
-    // Local end forces and moments at the element's node 1 and node 2.
-    let f1 = [(1.0 - xi) * p[0], n1 * p[1], n1 * p[2]];
-    let m1 = [0.0, -n2 * p[2], n2 * p[1]];
-    let f2 = [xi * p[0], n3 * p[1], n3 * p[2]];
-    let m2 = [0.0, -n4 * p[2], n4 * p[1]];
-    let to_global = |v: &[f64; 3]| -> [f64; 3] {
-        std::array::from_fn(|i| r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2])
-    };
-    for (node, f, m) in [(seg.nodes[0], f1, m1), (seg.nodes[1], f2, m2)] {
-        let (fg, mg) = (to_global(&f), to_global(&m));
-        for d in 0..3 {
-            fnode[node][d] += fg[d];
-            fnode[node][3 + d] += mg[d];
+            // Axles off the path carry nothing.
+            self.line
+                .add_point_load(self.position(i, t), &[0.0, 0.0, -p, 0.0, 0.0, 0.0], fnode);
         }
     }
 }
