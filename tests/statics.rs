@@ -389,3 +389,56 @@ fn zero_displacement_method_levels_the_anchors() {
         "Newton on the tensions should converge fast"
     );
 }
+
+/// Requirement: a one-element (OECS) stay is as stiff as the same stay in many segments
+/// (MECS) under an added load: Ernst's modulus stands for the sag the segments model
+/// (within 3% for a 300 m stay whose E_eq/E is about 0.86). The OECS stiffness must not
+/// depend on the path the self-weight took (a tangent modulus re-evaluated from low tension
+/// during the load ramp made it far too soft).
+#[test]
+fn oecs_stay_is_as_stiff_as_mecs_under_added_load() {
+    let (e, area, rho, g, t) = (1.95e11, 0.0157, 7850.0, 9.81, 6.0e6);
+    let stiffness = |segments: usize| -> f64 {
+        let mut m = Model::new();
+        let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+        let b = m.add_node([300.0, 0.0, 120.0]).unwrap();
+        m.fix(a, "all").unwrap();
+        m.fix(b, "y z").unwrap();
+        m.add_stay(
+            a,
+            b,
+            StaySpec {
+                e,
+                area,
+                rho,
+                tension: t,
+                segments,
+                slack: false,
+            },
+        )
+        .unwrap();
+        m.set_gravity(g).unwrap();
+        // b slides along x, held by a pull equal to the stay's horizontal force.
+        let chord = (300.0f64.powi(2) + 120.0f64.powi(2)).sqrt();
+        m.add_load(b, [t * 300.0 / chord, 0.0, 0.0, 0.0, 0.0, 0.0])
+            .unwrap();
+        let mut st = State::undeformed(&m);
+        let opts = StaticsOptions {
+            steps: 4,
+            ..Default::default()
+        };
+        StaticSolver::new(&m)
+            .unwrap()
+            .solve(&mut st, &opts)
+            .unwrap();
+        let u0 = st.u[b][0];
+        let df = 2.0e5;
+        m.add_load(b, [df, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+        let mut s2 = StaticSolver::new(&m).unwrap();
+        s2.solve(&mut st, &opts).unwrap();
+        df / (st.u[b][0] - u0)
+    };
+    let (k1, k40) = (stiffness(1), stiffness(40));
+    println!("stay stiffness along x: OECS {k1:.5e} N/m, MECS(40) {k40:.5e} N/m");
+    assert!((k1 / k40 - 1.0).abs() < 0.03, "OECS {k1} vs MECS {k40}");
+}

@@ -303,7 +303,7 @@ pub fn register(api: &mut Api) {
         "cable",
         doc(
             "m.cable(a, b, #{ e, area, tension, rho, segments, slack }) -> cable id",
-            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus evaluated at the committed tension), slack (default false; true = tension-only).",
+            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus at its initial stress P0/area), slack (default false; true = tension-only).",
             "let m = model();\nlet a = m.node(0, 0, 100);\nlet b = m.node(150, 0, 0);\nm.fix(a, \"all\");\nm.fix(b, \"all\");\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.0157, tension: 5.0e6, segments: 10 });\nprint(m.cable_nodes(c));",
         ),
     )

@@ -129,8 +129,9 @@ pub fn model_size(model: &Model) -> f64 {
     norm(&sub(&hi, &lo)).max(1.0)
 }
 
-/// Move every cable segment's committed reference to the current state (and, for a
-/// one-element stay, re-evaluate Ernst's modulus at the committed tension).
+/// Move every cable segment's committed reference (force and elongation) to the current
+/// state. The modulus stays as it is: E for MECS segments, and for a one-element stay
+/// Ernst's modulus at its initial force (see `model::element::cable`).
 pub fn commit_cables(model: &Model, state: &mut State) {
     for (id, e) in model.elements.iter().enumerate() {
         if let ElementDef::Cable {
@@ -142,15 +143,10 @@ pub fn commit_cables(model: &Model, state: &mut State) {
             let (_, elongation) = cable::length_and_elongation(&d0, &du);
             let p = model.stays[*stay].props(model.length(e));
             let force = cable::basic_force(&p, &state.cable[id], elongation);
-            let modulus = if model.stays[*stay].oecs {
-                model.ernst(*stay, *a, *b, force)
-            } else {
-                p.e
-            };
             state.cable[id] = cable::CableCommit {
                 force,
                 elongation,
-                modulus,
+                modulus: state.cable[id].modulus,
             };
         }
     }
@@ -253,7 +249,14 @@ impl<'m> StaticSolver<'m> {
                 return Err(StepFailure::Diverged(rel, self.worst_eq()));
             }
             if let Err(e) = self.factor.factorize(&self.values) {
-                return Err(StepFailure::Fatal(self.singular(e)));
+                // Singular at the very first tangent: the structure itself is (a mechanism,
+                // a free node). Later, the path went somewhere unstable (stays pushed into
+                // compression): treat it as divergence, so the increment is cut.
+                if report.iterations == 0 {
+                    return Err(StepFailure::Fatal(self.singular(e)));
+                }
+                let FactorError::Singular { eq } = e;
+                return Err(StepFailure::Diverged(f64::INFINITY, eq));
             }
             report.factorizations += 1;
             report.iterations += 1;

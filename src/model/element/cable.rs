@@ -4,10 +4,13 @@
 //! Basic force (Eq. 7–8): `P = P_c + (E·A/L0)·(L − L_c)`, where `P_c` and `L_c` are the force
 //! and length at the last committed state and `L0` the length as built. Lengths enter as
 //! elongations from `L0`, computed without cancellation from the chord as built and the
-//! end displacements, so that small strains of long, stiff stays keep their precision. With a constant
-//! modulus this is path-independent, `P = P0 + (E·A/L0)(L − L0)`; for a one-element stay
-//! (OECS) `E` is Ernst's equivalent modulus re-evaluated at each commit from the committed
-//! stress, which makes the law incremental, as in the paper.
+//! end displacements, so that small strains of long, stiff stays keep their precision. The
+//! modulus is constant, so the law is path-independent, `P = P0 + (E·A/L0)(L − L0)`. For a
+//! one-element stay (OECS) `E` is Ernst's equivalent (tangent) modulus at the stay's initial
+//! stress P0/A — the dead-load stress once the shape is found. It is not re-evaluated as the
+//! tension changes: integrating Ernst's tangent modulus along a loading path that starts at
+//! low tension (as self-weight and prestress grow together) would make the stay far too soft,
+//! since the parabolic formula behind it fails at low stress.
 //!
 //! Tangent (Eq. 9): `K = (E·A/L0)·n nᵀ + (P/L)·(I − n nᵀ)` in each 3×3 block (with signs),
 //! `n` the current unit chord. Mass (Eq. 10): half of `ρ·A·L0` lumped at each node.
