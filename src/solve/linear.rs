@@ -12,7 +12,7 @@ use faer::sparse::linalg::cholesky::{
     SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
 /// Why a factorisation failed.
@@ -78,16 +78,6 @@ impl Factor {
             factorizations: 0,
             negative_pivots: 0,
         }
-    }
-
-    /// Matrix size.
-    pub fn n(&self) -> usize {
-        self.n
-    }
-
-    /// The pattern analysed.
-    pub fn pattern(&self) -> SymbolicSparseColMatRef<'_, usize> {
-        self.pattern.as_ref()
     }
 
     /// Factorise the matrix with upper-triangle `values` (in the pattern's order).

@@ -62,12 +62,14 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
     for &s in &opts.stays {
         model.check_stay("shape", s)?;
     }
-    let n = opts.nodes.len();
     for it in 1..=opts.max_iter {
         let mut state = State::undeformed(model);
-        let snapshot = model.clone();
-        let mut solver = StaticSolver::new(&snapshot)?;
-        let rep = solver.solve(&mut state, &opts.statics)?;
+        // The solver borrows the model only until the tensions are corrected below.
+        let (rep, j) = {
+            let mut solver = StaticSolver::new(model)?;
+            let rep = solver.solve(&mut state, &opts.statics)?;
+            (rep, sensitivities(&mut solver, &state, opts))
+        };
         let uz: Vec<f64> = opts.nodes.iter().map(|&k| state.u[k][2]).collect();
         let max_disp = uz.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if max_disp <= opts.tol {
@@ -82,33 +84,11 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
                 state,
             ));
         }
-        // Sensitivity matrix J[i][j] = ∂uz_i / ∂P0_j.
-        let neq = solver.asm.neq();
-        let mut j = DMatrix::<f64>::zeros(n, n);
-        let mut fnode = vec![[0.0; 6]; snapshot.nodes.len()];
-        let mut b = vec![0.0; neq];
-        for (col, &s) in opts.stays.iter().enumerate() {
-            fnode.fill([0.0; 6]);
-            for &e in &snapshot.stays[s].elements {
-                let [p, q] = snapshot.elements[e].nodes();
-                let d = sub(&state.position(&snapshot, q), &state.position(&snapshot, p));
-                let l = norm(&d);
-                for k in 0..3 {
-                    // du = −K⁻¹ (∂f_int/∂P0); ∂f_int/∂P0 = (−n at p, +n at q).
-                    fnode[p][k] += d[k] / l;
-                    fnode[q][k] -= d[k] / l;
-                }
-            }
-            solver.asm.gather(&state, &mut fnode, &mut b);
-            solver.solve_with_tangent(&mut b);
-            for (row, &node) in opts.nodes.iter().enumerate() {
-                j[(row, col)] = solver.asm.node_component(&state, &b, node, 2);
-            }
-        }
         // Damped (Levenberg–Marquardt) Newton step: (JᵀJ + μ·diag(JᵀJ)) ΔP = −Jᵀ·uz. Stays
         // near a stiff support compete for the same load, so J is ill-conditioned along
         // their differences; the damping keeps those differences near their current values
         // while the well-determined directions level the anchors.
+        let n = opts.nodes.len();
         let rhs = -(j.transpose() * DVector::from_iterator(n, uz.iter().copied()));
         let mut jtj = j.transpose() * &j;
         let dmax = jtj.diagonal().max();
@@ -135,4 +115,36 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
         "shape: the anchor displacements did not fall below {} m in {} iterations",
         opts.tol, opts.max_iter
     )))
+}
+
+/// The sensitivity matrix `J[i][j] = ∂uz_i/∂P0_j` at the converged `state`, from the
+/// solver's last factorised tangent: `∂u/∂P0_j = −K⁻¹ ∂f_int/∂P0_j`, with `∂f_int/∂P0_j`
+/// the pair of unit chord forces (−n at the first node, +n at the second) along every
+/// segment of stay j.
+fn sensitivities(solver: &mut StaticSolver, state: &State, opts: &ShapeOptions) -> DMatrix<f64> {
+    let model = solver.model();
+    let n = opts.nodes.len();
+    let mut j = DMatrix::<f64>::zeros(n, n);
+    let mut fnode = vec![[0.0; 6]; model.nodes.len()];
+    let mut b = vec![0.0; solver.asm.neq()];
+    for (col, &s) in opts.stays.iter().enumerate() {
+        fnode.fill([0.0; 6]);
+        let model = solver.model();
+        for &e in &model.stays[s].elements {
+            let [p, q] = model.elements[e].nodes();
+            let d = sub(&state.position(model, q), &state.position(model, p));
+            let l = norm(&d);
+            for k in 0..3 {
+                // b = −∂f_int/∂P0, so that K⁻¹ b = ∂u/∂P0.
+                fnode[p][k] += d[k] / l;
+                fnode[q][k] -= d[k] / l;
+            }
+        }
+        solver.asm.gather(state, &mut fnode, &mut b);
+        solver.solve_with_tangent(&mut b);
+        for (row, &node) in opts.nodes.iter().enumerate() {
+            j[(row, col)] = solver.asm.node_component(state, &b, node, 2);
+        }
+    }
+    j
 }

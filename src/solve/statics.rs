@@ -235,7 +235,9 @@ impl<'m> StaticSolver<'m> {
         let mut first = None;
         for _ in 0..opts.max_iter {
             crate::interrupt::check().map_err(StepFailure::Fatal)?;
-            let (rn, scale) = self.residual(state, lambda, true);
+            // Once the increment is small the iteration is likely converged: check the
+            // residual alone and assemble the tangent only if another iteration is needed.
+            let (rn, scale) = self.residual(state, lambda, !dx_ok);
             let rel = rn / scale;
             if !rel.is_finite() {
                 return Err(StepFailure::Diverged(rel, self.worst_eq()));
@@ -243,6 +245,9 @@ impl<'m> StaticSolver<'m> {
             report.residual = rel;
             if rel <= opts.tol_force && dx_ok {
                 return Ok(());
+            }
+            if dx_ok {
+                self.residual(state, lambda, true);
             }
             let r0 = *first.get_or_insert(rel);
             if rel > 1e8 * r0.max(opts.tol_force) {
