@@ -542,11 +542,16 @@ impl ContactModel {
             qd[1] + cross[2] - (rail.vz + rail.vroll * dyv),
         ];
         let e2 = [0.0, nrm[2], -nrm[1]];
-        let xi = [
-            dv[0] / speed,
-            (dv[1] * e2[1] + dv[2] * e2[2]) / speed,
-            ((om[0] - rail.vroll) * nrm[0] + om[1] * nrm[1] + om[2] * nrm[2]) / speed,
-        ];
+        // A wheel at rest has no creepage (creep forces need rolling); standing trains.
+        let xi = if speed > 0.0 {
+            [
+                dv[0] / speed,
+                (dv[1] * e2[1] + dv[2] * e2[2]) / speed,
+                ((om[0] - rail.vroll) * nrm[0] + om[1] * nrm[1] + om[2] * nrm[2]) / speed,
+            ]
+        } else {
+            [0.0; 3]
+        };
         let shear = pr.e / (2.0 * (1.0 + pr.nu));
         let f = creep_coefficients(a, b, shear, pr.nu);
         let (fx, fy, mz) = creep_forces(xi, f, nf, pr.mu);

@@ -8,6 +8,7 @@
 pub mod modal_api;
 pub mod model_api;
 pub mod opts;
+pub mod passage_api;
 pub mod plot_api;
 pub mod railway;
 pub mod run;
@@ -188,6 +189,7 @@ fn register_all(api: &mut Api) {
     track_api::register(api);
     plot_api::register(api);
     railway::register(api);
+    passage_api::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

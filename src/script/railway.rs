@@ -196,22 +196,29 @@ const RUN_KEYS: &[&str] = &[
     "record_dt",
 ];
 
-fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
-    let o = Opts::new(m, "run", RUN_KEYS)?;
-    let irregularity = match o.get("irregularity") {
-        None => None,
-        Some(v) => Some(v.clone().try_cast::<Arc<Irregularity>>().ok_or_else(|| {
-            Error::input(format!(
-                "run: 'irregularity' must be an irregularity, got {}",
-                v.type_name()
-            ))
-        })?),
-    };
+/// The irregularity option of a run or passage.
+pub(super) fn irregularity_opt(o: &Opts, ctx: &str) -> Result<Option<Arc<Irregularity>>> {
+    match o.get("irregularity") {
+        None => Ok(None),
+        Some(v) => Ok(Some(v.clone().try_cast::<Arc<Irregularity>>().ok_or_else(
+            || {
+                Error::input(format!(
+                    "{ctx}: 'irregularity' must be an irregularity, got {}",
+                    v.type_name()
+                ))
+            },
+        )?)),
+    }
+}
+
+/// The wheel–rail contact models of a train's vehicles from the contact options (wheel,
+/// rail, mu, gauge, cant, e, nu, constant): one per distinct wheel.
+pub(super) fn contact_models(o: &Opts, tr: &Train, ctx: &str) -> Result<Vec<Arc<ContactModel>>> {
     let wheel = match o.get("wheel") {
         None => WheelProfile::worn(0.42)?,
         Some(v) => v.clone().try_cast::<WheelProfile>().ok_or_else(|| {
             Error::input(format!(
-                "run: 'wheel' must be a wheel profile, got {}",
+                "{ctx}: 'wheel' must be a wheel profile, got {}",
                 v.type_name()
             ))
         })?,
@@ -220,7 +227,7 @@ fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
         None => RailProfile::chn60()?,
         Some(v) => v.clone().try_cast::<RailProfile>().ok_or_else(|| {
             Error::input(format!(
-                "run: 'rail' must be a rail profile, got {}",
+                "{ctx}: 'rail' must be a rail profile, got {}",
                 v.type_name()
             ))
         })?,
@@ -230,7 +237,7 @@ fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
         Some("exact") => HertzConstant::Exact,
         Some(c) => {
             return Err(Error::input(format!(
-                "run: constant '{c}' is not \"zhai\" or \"exact\""
+                "{ctx}: constant '{c}' is not \"zhai\" or \"exact\""
             )))
         }
     };
@@ -263,6 +270,13 @@ fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
         models.push((key, m.clone()));
         contacts.push(m);
     }
+    Ok(contacts)
+}
+
+fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
+    let o = Opts::new(m, "run", RUN_KEYS)?;
+    let irregularity = irregularity_opt(&o, "run")?;
+    let contacts = contact_models(&o, tr, "run")?;
     let opts = RunOptions {
         speed: o.req_pos("speed")?,
         distance: o.req_pos("distance")?,
@@ -275,10 +289,11 @@ fn run_train(tr: &Train, m: &Map) -> Result<RunResult> {
     run(tr, &opts)
 }
 
-const WHAT: &str = "P, Q, Q/P, dP/P (per wheel), H (per wheelset), az, ay (per car body)";
+pub(super) const WHAT: &str =
+    "P, Q, Q/P, dP/P (per wheel), H (per wheelset), az, ay (per car body)";
 
 /// A recorded history by name and index.
-fn history(r: &RunResult, what: &str, i: i64) -> Result<Vec<f64>> {
+pub(super) fn history(r: &RunResult, what: &str, i: i64) -> Result<Vec<f64>> {
     let pick = |n: usize| -> Result<usize> {
         usize::try_from(i)
             .ok()
@@ -320,7 +335,7 @@ fn history(r: &RunResult, what: &str, i: i64) -> Result<Vec<f64>> {
     })
 }
 
-fn unit(what: &str) -> &'static str {
+pub(super) fn unit(what: &str) -> &'static str {
     match what {
         "P" | "Q" | "H" => "N",
         "az" | "ay" => "m/s²",
@@ -328,7 +343,7 @@ fn unit(what: &str) -> &'static str {
     }
 }
 
-fn csv(r: &RunResult) -> String {
+pub(super) fn csv(r: &RunResult) -> String {
     let mut s = String::from("t,x_front");
     for k in 0..r.p.len() {
         s.push_str(&format!(",P{k},Q{k}"));
@@ -384,6 +399,53 @@ fn component_index(irr: &Irregularity, name: &str) -> Result<usize> {
             "irregularity: unknown component '{name}'; known: {}",
             names.join(", ")
         ))
+    })
+}
+
+/// Sperling index of car body `veh` in direction `dir` ("vertical" or "lateral") from the
+/// recorded accelerations after the lead-in.
+pub(super) fn sperling_of(rr: &RunResult, veh: i64, dir: &str) -> Result<f64> {
+    let k = usize::try_from(veh)
+        .ok()
+        .filter(|&k| k < rr.az.len())
+        .ok_or_else(|| {
+            Error::input(format!(
+                "sperling: vehicle {veh} is not in 0..{}",
+                rr.az.len()
+            ))
+        })?;
+    let sig = match dir {
+        "vertical" => &rr.az[k],
+        "lateral" => &rr.ay[k],
+        _ => {
+            return Err(Error::input(format!(
+                "sperling: direction '{dir}' is not \"vertical\" or \"lateral\""
+            )))
+        }
+    };
+    let first = rr.time.partition_point(|&t| t < rr.lead_in_time);
+    let dt = if rr.time.len() > 1 {
+        rr.time[1] - rr.time[0]
+    } else {
+        0.0
+    };
+    sperling(&sig[first..], dt, dir == "vertical")
+}
+
+/// Peak of a train quantity over every step (names as `r.max`).
+pub(super) fn peak_of(rr: &RunResult, what: &str) -> Result<f64> {
+    let p = &rr.peaks;
+    Ok(match what {
+        "Q/P" => p.q_over_p,
+        "dP/P" => p.unloading,
+        "H" => p.wheelset_lateral,
+        "az" => p.body_vertical,
+        "ay" => p.body_lateral,
+        _ => {
+            return Err(Error::input(format!(
+                "max: unknown quantity '{what}'; known: Q/P, dP/P, H, az, ay"
+            )))
+        }
     })
 }
 
@@ -886,20 +948,7 @@ print(r.max("dP/P"));"#,
         ),
     )
     .register_into_engine(api.engine, |r: &mut RunResults, what: &str| -> Rr<f64> {
-        let p = &r.r.peaks;
-        Ok(match what {
-            "Q/P" => p.q_over_p,
-            "dP/P" => p.unloading,
-            "H" => p.wheelset_lateral,
-            "az" => p.body_vertical,
-            "ay" => p.body_lateral,
-            _ => {
-                return Err(Error::input(format!(
-                    "max: unknown quantity '{what}'; known: Q/P, dP/P, H, az, ay"
-                )))
-                .rhai()
-            }
-        })
+        peak_of(&r.r, what).rhai()
     });
 
     api.reg(
@@ -915,25 +964,7 @@ print(r.sperling(0, "vertical"));"#,
         ),
     )
     .register_into_engine(api.engine, |r: &mut RunResults, veh: i64, dir: &str| -> Rr<f64> {
-        let rr = &r.r;
-        let k = usize::try_from(veh)
-            .ok()
-            .filter(|&k| k < rr.az.len())
-            .ok_or_else(|| Error::input(format!("sperling: vehicle {veh} is not in 0..{}", rr.az.len())))
-            .rhai()?;
-        let sig = match dir {
-            "vertical" => &rr.az[k],
-            "lateral" => &rr.ay[k],
-            _ => {
-                return Err(Error::input(format!(
-                    "sperling: direction '{dir}' is not \"vertical\" or \"lateral\""
-                )))
-                .rhai()
-            }
-        };
-        let first = rr.time.partition_point(|&t| t < rr.lead_in_time);
-        let dt = if rr.time.len() > 1 { rr.time[1] - rr.time[0] } else { 0.0 };
-        sperling(&sig[first..], dt, dir == "vertical").rhai()
+        sperling_of(&r.r, veh, dir).rhai()
     });
 
     let env = api.env.clone();

@@ -23,7 +23,7 @@ pub struct HistoryRef(pub Arc<History>);
 
 /// Runs made so far in this process: default history files are numbered so that two runs
 /// of one script never share a file.
-static RUNS: AtomicUsize = AtomicUsize::new(0);
+pub(super) static RUNS: AtomicUsize = AtomicUsize::new(0);
 
 const TRANSIENT_KEYS: &[&str] = &[
     "dt",
@@ -44,7 +44,7 @@ const TRANSIENT_KEYS: &[&str] = &[
     "file",
 ];
 
-fn damping(o: &Opts) -> Result<Damping> {
+pub(super) fn damping(o: &Opts) -> Result<Damping> {
     let Some(m) = o.map_opt("damping")? else {
         return Ok(Damping::None);
     };

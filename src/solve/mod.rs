@@ -6,6 +6,7 @@
 
 pub mod assembly;
 pub mod beamline;
+pub mod coupled;
 pub mod dofs;
 pub mod eigen;
 pub mod linear;

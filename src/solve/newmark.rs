@@ -374,6 +374,39 @@ enum StepFailure {
     Fatal(Error),
 }
 
+/// Loads that depend on the structure's motion within a step — a train on the rails — and
+/// are iterated with the structure's Newton iterations until both agree (the train–bridge
+/// coupling of Zhu et al. 2019, Fig. 1). The integrator calls [`Interaction::predict`] once
+/// per step, [`Interaction::update`] after every residual evaluation, then
+/// [`Interaction::commit`] or [`Interaction::revert`].
+pub trait Interaction {
+    /// A step ending at `t1` begins: add the predicted interaction loads (node space) into
+    /// `fext`, which already holds the structure's own loads at `t1`.
+    fn predict(&mut self, t1: f64, fext: &mut [NodeVec]) -> Result<()>;
+
+    /// The residual has just been evaluated at the iterate `ts`, with the loads last
+    /// added. Bring the interaction up to date with that motion, push the changes of its
+    /// loads (node, force and moment; nodes with their own DOFs only) into `changes`, and
+    /// say whether the loads and the motion they depend on have stopped changing (within
+    /// the interaction's tolerances).
+    fn update(
+        &mut self,
+        asm: &Assembler,
+        ts: &TransientState,
+        t1: f64,
+        changes: &mut Vec<(usize, NodeVec)>,
+    ) -> Result<bool>;
+
+    /// The step converged: accept the interaction's trial state.
+    fn commit(&mut self);
+
+    /// The step failed: forget the trial state.
+    fn revert(&mut self);
+
+    /// Where the interaction stands (for the error of a step that did not converge).
+    fn describe(&self) -> String;
+}
+
 /// A Newmark / HHT-α integrator bound to one model: pattern, constant matrices,
 /// factorisation and every work vector, all allocated once.
 pub struct Newmark<'m> {
@@ -411,6 +444,8 @@ pub struct Newmark<'m> {
     t0: f64,
     /// Counters of the run so far.
     pub stats: RunStats,
+    /// Load changes pushed by an interaction in one iteration.
+    changes: Vec<(usize, NodeVec)>,
 }
 
 impl<'m> Newmark<'m> {
@@ -422,6 +457,18 @@ impl<'m> Newmark<'m> {
         model: &'m Model,
         start: &State,
         opts: &TransientOptions,
+    ) -> Result<(Self, TransientState)> {
+        Self::with_load(model, start, opts, None)
+    }
+
+    /// As [`Newmark::new`], with `extra` (node space) added to the loads at the start: the
+    /// interaction loads that act at t = 0 (the wheels of a train standing on the rails), so
+    /// that a start in equilibrium with them has zero acceleration.
+    pub fn with_load(
+        model: &'m Model,
+        start: &State,
+        opts: &TransientOptions,
+        extra: Option<&[NodeVec]>,
     ) -> Result<(Self, TransientState)> {
         opts.check(model)?;
         let asm = Assembler::new(model)?;
@@ -470,6 +517,7 @@ impl<'m> Newmark<'m> {
                 dofs: neq,
                 ..RunStats::default()
             },
+            changes: Vec::with_capacity(256),
             asm,
         };
         // Initial displacement (as an increment; rotations as spins) and velocity.
@@ -514,6 +562,13 @@ impl<'m> Newmark<'m> {
         }
         // Initial acceleration: M a = g − C v.
         nm.load_at(0.0);
+        if let Some(x) = extra {
+            for (f, e) in nm.fext.iter_mut().zip(x) {
+                for d in 0..6 {
+                    f[d] += e[d];
+                }
+            }
+        }
         let scale = nm.forces(&state);
         nm.asm.sym_mul(&nm.damp, &vel, &mut nm.work);
         for q in 0..neq {
@@ -683,6 +738,23 @@ impl<'m> Newmark<'m> {
             .unwrap_or(0)
     }
 
+    /// Add the interaction's load changes to the external load and to the residual, where
+    /// the external load enters with the factor 1 + α.
+    fn apply_changes(&mut self) {
+        let f = 1.0 + self.opts.alpha;
+        for &(n, dl) in &self.changes {
+            let NodeDofs::Own(eq) = self.asm.dofs.nodes[n] else {
+                continue;
+            };
+            for d in 0..6 {
+                self.fext[n][d] += dl[d];
+                if eq[d] != NONE {
+                    self.r[eq[d]] += f * dl[d];
+                }
+            }
+        }
+    }
+
     /// Assemble `K_eff` at the current state (tangent already in `self.kt`) and factorise.
     fn refactor(&mut self, h: f64) -> std::result::Result<(), StepFailure> {
         let (b, gm, al) = (self.opts.beta, self.opts.gamma, self.opts.alpha);
@@ -713,8 +785,12 @@ impl<'m> Newmark<'m> {
         ts: &mut TransientState,
         h: f64,
         t1: f64,
+        mut inter: Option<&mut dyn Interaction>,
     ) -> std::result::Result<(), StepFailure> {
         self.load_at(t1);
+        if let Some(i) = inter.as_deref_mut() {
+            i.predict(t1, &mut self.fext).map_err(StepFailure::Fatal)?;
+        }
         self.delta.fill(0.0);
         let opts = &self.opts;
         let (tol_f, tol_d, max_iter, newton) =
@@ -730,7 +806,18 @@ impl<'m> Newmark<'m> {
             if !rel.is_finite() {
                 return Err(StepFailure::Diverged(rel, self.worst_eq()));
             }
-            if rel <= tol_f && dx_ok {
+            let settled = match inter.as_deref_mut() {
+                None => true,
+                Some(i) => {
+                    self.changes.clear();
+                    let done = i
+                        .update(&self.asm, ts, t1, &mut self.changes)
+                        .map_err(StepFailure::Fatal)?;
+                    self.apply_changes();
+                    done
+                }
+            };
+            if rel <= tol_f && dx_ok && settled {
                 self.f_ref = scale;
                 return Ok(());
             }
@@ -743,10 +830,12 @@ impl<'m> Newmark<'m> {
             if rel > 1e8 * first.max(tol_f) {
                 return Err(StepFailure::Diverged(rel, self.worst_eq()));
             }
+            // While an interaction is still moving its loads, a slow fall of the residual
+            // is the interaction's, which a new tangent would not help.
             let stale = match newton {
                 NewtonMode::Full => true,
                 NewtonMode::Modified { ratio } => {
-                    self.factor_h != h || (k > 0 && rel > tol_f && rel > ratio * prev)
+                    self.factor_h != h || (settled && k > 0 && rel > tol_f && rel > ratio * prev)
                 }
             };
             if stale {
@@ -819,7 +908,7 @@ impl<'m> Newmark<'m> {
             } else {
                 ts.time + h
             };
-            match self.try_step(ts, h, t1) {
+            match self.try_step(ts, h, t1, None) {
                 Ok(()) => {
                     self.commit(ts, t1);
                     self.stats.substeps += 1;
@@ -857,6 +946,46 @@ impl<'m> Newmark<'m> {
         ts.step += 1;
         self.stats.steps += 1;
         Ok(())
+    }
+}
+
+impl Newmark<'_> {
+    /// Advance one time step `dt` iterating with `inter` (no sub-stepping: the interaction
+    /// steps with `dt`). A step that does not converge is reverted, with the interaction,
+    /// and reported with the time, the residual, the worst DOF and the interaction's state.
+    pub fn step_coupled(
+        &mut self,
+        ts: &mut TransientState,
+        inter: &mut dyn Interaction,
+    ) -> Result<()> {
+        let dt = self.opts.dt;
+        let t1 = self.t0 + (ts.step + 1) as f64 * dt;
+        match self.try_step(ts, dt, t1, Some(&mut *inter)) {
+            Ok(()) => {
+                self.commit(ts, t1);
+                inter.commit();
+                self.stats.substeps += 1;
+                ts.step += 1;
+                self.stats.steps += 1;
+                Ok(())
+            }
+            Err(StepFailure::Fatal(e)) => {
+                self.revert(ts);
+                inter.revert();
+                Err(e)
+            }
+            Err(StepFailure::Diverged(rel, worst)) => {
+                self.revert(ts);
+                let state = inter.describe();
+                inter.revert();
+                let (node, dof) = self.asm.dofs.describe(worst);
+                Err(Error::NoConvergence(format!(
+                    "coupled step {} (t = {t1:.6} s) did not converge in {} iterations: bridge relative residual {rel:.3e} (worst DOF node {node} {dof}); {state}; reduce dt or loosen the tolerances",
+                    ts.step + 1,
+                    self.opts.max_iter
+                )))
+            }
+        }
     }
 }
 

@@ -191,6 +191,12 @@ impl<'m> StaticSolver<'m> {
         })
     }
 
+    /// The external load (node space; the model's loads and self-weight), to add loads the
+    /// model does not hold — the wheels of a train standing on the rails.
+    pub fn load_mut(&mut self) -> &mut [NodeVec] {
+        &mut self.fext
+    }
+
     /// Map a factorisation failure to the error that names the node and direction.
     pub fn singular(&self, e: FactorError) -> Error {
         let FactorError::Singular { eq } = e;

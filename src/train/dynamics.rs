@@ -84,9 +84,9 @@ impl VehicleDynamics {
         rails: &[RailState; NWHEELS],
     ) -> Result<Self> {
         params.validate()?;
-        if !(speed > 0.0 && speed.is_finite()) {
+        if !(speed >= 0.0 && speed.is_finite()) {
             return Err(Error::input(format!(
-                "run: speed must be > 0 m/s, got {speed}"
+                "run: speed must be >= 0 m/s, got {speed}"
             )));
         }
         if !(dt > 0.0 && dt.is_finite()) {
@@ -123,6 +123,18 @@ impl VehicleDynamics {
         let (u, v) = (d.u, d.v);
         d.factor_at(&u, &v, rails)?;
         Ok(d)
+    }
+
+    /// Put the vehicle at rest (rolling at its speed) in static equilibrium on `rails`, as
+    /// the committed state: a train standing on a track that has deflected under it.
+    pub fn rest_on(&mut self, rails: &[RailState; NWHEELS]) -> Result<()> {
+        self.v = Vec31::zeros();
+        self.vt = self.v;
+        self.equilibrate(rails)?;
+        self.committed_rails = *rails;
+        self.trial_rails = *rails;
+        let (u, v) = (self.u, self.v);
+        self.factor_at(&u, &v, rails)
     }
 
     /// Time step, s.
@@ -512,6 +524,22 @@ impl TrainDynamics {
         {
             let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
             d.trial(r, time)
+                .map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
+        }
+        Ok(())
+    }
+
+    /// Put every vehicle at rest in static equilibrium on the rail states under its wheels
+    /// (`rails`: one per wheel, train order).
+    pub fn rest_on(&mut self, rails: &[RailState]) -> Result<()> {
+        for (i, (d, r)) in self
+            .vehicles
+            .iter_mut()
+            .zip(rails.chunks_exact(NWHEELS))
+            .enumerate()
+        {
+            let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
+            d.rest_on(r)
                 .map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
         }
         Ok(())

@@ -2,7 +2,7 @@
 //! Newmark-beta with the irregularity as the rail state under each wheel, and the results
 //! of a running-safety and ride assessment.
 
-use super::dynamics::{TrainDynamics, VehicleDynamics, NWHEELS};
+use super::dynamics::{TrainDynamics, NWHEELS};
 use super::vehicle::NWS;
 use super::Train;
 use crate::contact::{ContactModel, RailState};
@@ -74,7 +74,7 @@ pub struct RunResult {
 }
 
 /// Smooth fade-in 3τ² − 2τ³ of the irregularity over the lead-in, and its time rate.
-fn fade(travelled: f64, lead_in: f64, speed: f64) -> (f64, f64) {
+pub fn fade(travelled: f64, lead_in: f64, speed: f64) -> (f64, f64) {
     if lead_in <= 0.0 || travelled >= lead_in {
         return (1.0, 0.0);
     }
@@ -148,44 +148,12 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
     }
     let mut td = TrainDynamics::new(train, &opts.contacts, v, dt)
         .map_err(|e| Error::input(format!("run: {e}")))?;
-    let vehicles = &td.vehicles;
-    let nveh = vehicles.len();
-    let nw = NWHEELS * nveh;
-    let p_static: Vec<f64> = vehicles
-        .iter()
-        .flat_map(|d| d.contacts.iter().map(|c| c.vertical()))
-        .collect();
     let steps = (opts.distance / (v * dt)).ceil() as usize;
     let every = ((opts.record_dt / dt).round() as usize).max(1);
-    let nrec = steps / every + 1;
-    let mut res = RunResult {
-        time: Vec::with_capacity(nrec),
-        front: Vec::with_capacity(nrec),
-        p: vec![Vec::with_capacity(nrec); nw],
-        q: vec![Vec::with_capacity(nrec); nw],
-        p_static,
-        az: vec![Vec::with_capacity(nrec); nveh],
-        ay: vec![Vec::with_capacity(nrec); nveh],
-        peaks: Peaks::default(),
-        steps,
-        iterations: 0,
-        lead_in_time: opts.lead_in / v,
-    };
+    let mut rec = TrainRecorder::new(&td, steps / every + 1, opts.lead_in / v);
     let mut rails = vec![RailState::default(); td.wheels()];
     let mut xs = vec![0.0; td.axles.len()];
-    let record = |res: &mut RunResult, vehicles: &[VehicleDynamics], t: f64| {
-        res.time.push(t);
-        res.front.push(start + v * t);
-        for (i, d) in vehicles.iter().enumerate() {
-            for (j, c) in d.contacts.iter().enumerate() {
-                res.p[NWHEELS * i + j].push(c.vertical() as f32);
-                res.q[NWHEELS * i + j].push(c.lateral() as f32);
-            }
-            res.az[i].push(d.a[1] as f32);
-            res.ay[i].push(d.a[0] as f32);
-        }
-    };
-    record(&mut res, &td.vehicles, 0.0);
+    rec.record(&td, 0.0, start);
     for n in 1..=steps {
         let t = n as f64 * dt;
         let w = fade(v * t, opts.lead_in, v);
@@ -198,6 +166,68 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
         td.trial(&rails, t)
             .map_err(|e| Error::NoConvergence(format!("run: {e}")))?;
         td.commit();
+        rec.step(&td);
+        if n % every == 0 {
+            rec.record(&td, t, start + v * t);
+        }
+    }
+    Ok(rec.finish())
+}
+
+/// Records a train's histories (wheel forces, car-body accelerations) and its peaks over
+/// every step: shared by the rigid-track run and the train–bridge passage.
+#[derive(Debug, Clone)]
+pub struct TrainRecorder {
+    res: RunResult,
+}
+
+impl TrainRecorder {
+    /// Start recording `td` (static wheel loads from its current contacts), with room for
+    /// `nrec` records; ride indices will use the signal after `lead_in_time` s.
+    pub fn new(td: &TrainDynamics, nrec: usize, lead_in_time: f64) -> Self {
+        let nveh = td.vehicles.len();
+        let nw = NWHEELS * nveh;
+        let p_static: Vec<f64> = td
+            .vehicles
+            .iter()
+            .flat_map(|d| d.contacts.iter().map(|c| c.vertical()))
+            .collect();
+        TrainRecorder {
+            res: RunResult {
+                time: Vec::with_capacity(nrec),
+                front: Vec::with_capacity(nrec),
+                p: vec![Vec::with_capacity(nrec); nw],
+                q: vec![Vec::with_capacity(nrec); nw],
+                p_static,
+                az: vec![Vec::with_capacity(nrec); nveh],
+                ay: vec![Vec::with_capacity(nrec); nveh],
+                peaks: Peaks::default(),
+                steps: 0,
+                iterations: 0,
+                lead_in_time,
+            },
+        }
+    }
+
+    /// Record the committed state at time `t` with the train's front at `front`.
+    pub fn record(&mut self, td: &TrainDynamics, t: f64, front: f64) {
+        let res = &mut self.res;
+        res.time.push(t);
+        res.front.push(front);
+        for (i, d) in td.vehicles.iter().enumerate() {
+            for (j, c) in d.contacts.iter().enumerate() {
+                res.p[NWHEELS * i + j].push(c.vertical() as f32);
+                res.q[NWHEELS * i + j].push(c.lateral() as f32);
+            }
+            res.az[i].push(d.a[1] as f32);
+            res.ay[i].push(d.a[0] as f32);
+        }
+    }
+
+    /// Count a committed step and update the peaks with it.
+    pub fn step(&mut self, td: &TrainDynamics) {
+        let res = &mut self.res;
+        res.steps += 1;
         for (i, d) in td.vehicles.iter().enumerate() {
             res.iterations += d.iterations;
             let pk = &mut res.peaks;
@@ -216,11 +246,12 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
             pk.body_vertical = pk.body_vertical.max(d.a[1].abs());
             pk.body_lateral = pk.body_lateral.max(d.a[0].abs());
         }
-        if n % every == 0 {
-            record(&mut res, &td.vehicles, t);
-        }
     }
-    Ok(res)
+
+    /// The recorded histories.
+    pub fn finish(self) -> RunResult {
+        self.res
+    }
 }
 
 /// Sperling's frequency weighting F(f) of GB/T 5599-2019 Annex E (vertical or lateral).

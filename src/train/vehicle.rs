@@ -202,6 +202,14 @@ impl VehicleParams {
         self.mc + 2.0 * self.mt + NWS as f64 * self.mw
     }
 
+    /// Vertical inertia force Σ m a_z of the car body, bogies and wheelsets for the
+    /// accelerations `a` (31 DOFs): with the weight, what the wheels must carry.
+    pub fn vertical_inertia(&self, a: &nalgebra::SVector<f64, NDOF>) -> f64 {
+        let bogies = a[body_dof(1) + 1] + a[body_dof(2) + 1];
+        let wheelsets: f64 = (0..NWS).map(|w| a[wheelset_dof(w) + 1]).sum();
+        self.mc * a[body_dof(0) + 1] + self.mt * bogies + self.mw * wheelsets
+    }
+
     /// Assemble M, C, K. Each spring–damper joins a point of one body to a point of
     /// another; its contribution is `Σ_d k_d (J_a,d − J_b,d)ᵀ (J_a,d − J_b,d)` over the
     /// three directions d, with J the point Jacobians above.

@@ -1,0 +1,332 @@
+//! Script names of the train–bridge passage: `m.passage(train, #{ ... })` and its result
+//! handle, which answers what a transient history and a rigid-track run answer.
+
+use super::model_api::{ModelRef, Session};
+use super::opts::{index, indices, to_array, Opts};
+use super::railway::{contact_models, history, irregularity_opt, peak_of, sperling_of, RunResults};
+use super::track_api::TrackRef;
+use super::transient_api::{damping, HistoryRef, RUNS};
+use super::{doc, Api, OrRhai, Rr, ScriptEnv};
+use crate::output;
+use crate::results::{dof_index, Quantity, RecordSpec};
+use crate::solve::coupled::{passage, Passage, PassageOptions, Rails};
+use crate::solve::newmark::{NewtonMode, TransientOptions};
+use crate::train::Train;
+use crate::{Error, Result};
+use rhai::{Array, Dynamic, Map};
+use std::sync::atomic::Ordering;
+use std::sync::Arc;
+
+/// The script handle of a passage's results.
+#[derive(Debug, Clone)]
+pub struct PassageRef(pub Arc<Passage>);
+
+const KEYS: &[&str] = &[
+    "track",
+    "rails",
+    "speed",
+    "dt",
+    "duration",
+    "start",
+    "irregularity",
+    "lead_in",
+    "record",
+    "record_dt",
+    "file",
+    "damping",
+    "alpha",
+    "beta",
+    "gamma",
+    "tol_force",
+    "tol_disp",
+    "max_iter",
+    "newton",
+    "tol_wheel",
+    "tol_rail",
+    "wheel",
+    "rail",
+    "mu",
+    "gauge",
+    "cant",
+    "e",
+    "nu",
+    "constant",
+];
+
+fn rails_of(o: &Opts, model: &crate::model::Model) -> Result<Rails> {
+    match (o.get("track"), o.get("rails")) {
+        (Some(t), None) => {
+            let t = t.clone().try_cast::<TrackRef>().ok_or_else(|| {
+                Error::input(format!(
+                    "passage: 'track' must be a track (from m.track), got {}",
+                    t.type_name()
+                ))
+            })?;
+            Ok(Rails::of_track(&t.0))
+        }
+        (None, Some(r)) => {
+            let pair = r
+                .clone()
+                .try_cast::<Array>()
+                .filter(|a| a.len() == 2)
+                .ok_or_else(|| {
+                    Error::input(
+                        "passage: 'rails' must be [left node ids, right node ids] (the same line twice for a planar beam)",
+                    )
+                })?;
+            Rails::lines(
+                model,
+                indices(&pair[0], "passage: rails[0]")?,
+                indices(&pair[1], "passage: rails[1]")?,
+            )
+        }
+        (Some(_), Some(_)) => Err(Error::input("passage: give 'track' or 'rails', not both")),
+        (None, None) => Err(Error::input(
+            "passage: missing 'track' (from m.track) or 'rails' ([left ids, right ids])",
+        )),
+    }
+}
+
+fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRef> {
+    let o = Opts::new(map, "passage", KEYS)?;
+    let d = TransientOptions::default();
+    let dt = o.req_pos("dt")?;
+    let alpha = o.num_or("alpha", 0.0)?;
+    let mut transient = TransientOptions {
+        dt,
+        duration: dt,
+        damping: damping(&o)?,
+        tol_force: o.num_or("tol_force", d.tol_force)?,
+        tol_disp: o.num_or("tol_disp", d.tol_disp)?,
+        max_iter: o.int_or("max_iter", 40)?,
+        max_cuts: 0,
+        newton: match o.str_opt("newton")?.as_deref() {
+            None | Some("modified") => d.newton,
+            Some("full") => NewtonMode::Full,
+            Some(other) => {
+                return Err(Error::input(format!(
+                    "passage: 'newton' must be \"modified\" or \"full\", got \"{other}\""
+                )))
+            }
+        },
+        ..d
+    };
+    if alpha != 0.0 {
+        if o.has("beta") || o.has("gamma") {
+            return Err(Error::input(
+                "passage: give 'alpha' (HHT, which sets beta and gamma) or 'beta' and 'gamma', not both",
+            ));
+        }
+        transient = transient.with_hht(alpha);
+    } else {
+        transient.beta = o.num_or("beta", d.beta)?;
+        transient.gamma = o.num_or("gamma", d.gamma)?;
+    }
+    let speed = o.nonneg_or("speed", f64::NAN)?;
+    if speed.is_nan() {
+        return Err(Error::input(
+            "passage: missing key 'speed' (m/s; 0 for a standing train)",
+        ));
+    }
+    let record_dt = o.num_or("record_dt", dt)?;
+    if !(record_dt > 0.0 && record_dt.is_finite()) {
+        return Err(Error::input(format!(
+            "passage: 'record_dt' must be > 0 (s), got {record_dt}"
+        )));
+    }
+    let opts = PassageOptions {
+        speed,
+        transient,
+        start: o.get("start").map(|_| o.req_num("start")).transpose()?,
+        duration: o
+            .get("duration")
+            .map(|_| o.req_pos("duration"))
+            .transpose()?,
+        irregularity: irregularity_opt(&o, "passage")?,
+        lead_in: o.nonneg_or("lead_in", 20.0)?,
+        contacts: contact_models(&o, tr, "passage")?,
+        tol_wheel: o.num_or("tol_wheel", 1e-4)?,
+        tol_rail: o.num_or("tol_rail", 1e-8)?,
+        record_every: ((record_dt / dt).round() as usize).max(1),
+    };
+    let (nodes, cables) = match o.map_opt("record")? {
+        Some(r) => {
+            let ro = Opts::new(&r, "passage: record", &["nodes", "cables"])?;
+            (
+                ro.indices_opt("nodes")?.unwrap_or_default(),
+                ro.indices_opt("cables")?.unwrap_or_default(),
+            )
+        }
+        None => (Vec::new(), Vec::new()),
+    };
+    let file = match o.str_opt("file")? {
+        Some(f) => f,
+        None => format!("passage_{}.csv", RUNS.fetch_add(1, Ordering::SeqCst) + 1),
+    };
+    let spec = RecordSpec {
+        nodes,
+        cables,
+        file: output::resolve(&env.out_dir, &file)?,
+    };
+    let mut s = m.write();
+    let Session { model, state } = &mut *s;
+    state.extend_to(model);
+    let rails = rails_of(&o, model)?;
+    Ok(PassageRef(Arc::new(passage(
+        model, state, &rails, tr, &opts, &spec,
+    )?)))
+}
+
+fn stats_map(p: &Passage) -> Map {
+    let s = &p.stats;
+    let mut out = Map::new();
+    for (k, v) in [
+        ("steps", s.run.steps),
+        ("iterations", s.run.iterations),
+        ("factorizations", s.run.factorizations),
+        ("coupling_iterations", s.coupling),
+        ("coupling_max", s.coupling_max),
+        ("start_iterations", s.start_iterations),
+        ("vehicle_iterations", p.train.iterations),
+        ("dofs", s.run.dofs),
+    ] {
+        out.insert(k.into(), Dynamic::from_int(v as i64));
+    }
+    out.insert("wall_time".into(), Dynamic::from_float(s.run.wall_time));
+    out.insert("force_balance".into(), Dynamic::from_float(s.balance));
+    out
+}
+
+/// An example: one car over a 20 m simply supported beam that carries the wheels directly.
+macro_rules! example {
+    ($tail:literal) => {
+        concat!(
+            "import \"vehicles\" as lib;\nlet m = model();\n",
+            "let c = material(#{ e: 3.4e10, rho: 2500 });\n",
+            "let s = section(#{ a: 4.0, iy: 2.0, iz: 8.0, j: 3.0 });\nlet n = [];\n",
+            "for i in 0..=10 { n.push(m.node(i * 2.0, 0, 0)); }\n",
+            "for i in 0..10 { m.beam(n[i], n[i + 1], c, s); }\n",
+            "m.fix(n[0], \"x y z rx\");\nm.fix(n[10], \"y z\");\nm.gravity(9.81);\nm.statics();\n",
+            "let tr = train([lib::hs_car()]);\n",
+            "let p = m.passage(tr, #{ rails: [n, n], speed: 30.0, dt: 0.002, duration: 0.1,\n",
+            "                        record: #{ nodes: [n[5]] } });\n",
+            $tail
+        )
+    };
+}
+
+/// Register the passage functions.
+pub fn register(api: &mut Api) {
+    api.engine.register_type_with_name::<PassageRef>("Passage");
+    api.engine.register_fn("to_string", |p: &mut PassageRef| {
+        let s = &p.0.stats;
+        format!(
+            "Passage({} steps, {} coupling iterations, {} factorizations, {:.2} s wall)",
+            s.run.steps, s.coupling, s.run.factorizations, s.run.wall_time
+        )
+    });
+
+    let env = api.env.clone();
+    api.reg(
+        "passage",
+        doc(
+            "m.passage(train, #{ track | rails, speed, dt, duration, start, irregularity, lead_in, record, record_dt, file, damping, alpha, beta, gamma, tol_force, tol_disp, max_iter, newton, tol_wheel, tol_rail, wheel, rail, mu, gauge, cant, e, nu, constant }) -> Passage",
+            "Run a train over the bridge with train–bridge coupling (Zhu et al. 2019): vehicles and bridge are integrated by Newmark-β and iterated within each step until the wheel–rail forces change by less than tol_wheel (default 1e-4) × the mean static wheel load and the rails under the wheels move by less than tol_rail (1e-8 m) between iterations, with an Aitken relaxation per wheel. The wheels run on `track` (from m.track; the train must stay on its rails, so lay it with an approach at least as long as the train) or on `rails`: [left ids, right ids], two beam lines (the same one twice for a beam that carries the wheels), off which the wheels are on rigid ground. speed in m/s (0: a standing train; give duration), dt in s (about 1e-3). The train starts at rest on the rails in static equilibrium with the bridge, its first axle at the start of the bridge unless `start` gives the x of its front coupler face, and the run lasts until its last axle has left the bridge unless `duration` (s) is given. irregularity (x = 0 at the train's rear coupler face at the start) fades in over lead_in m (default 20). Bridge options as in m.transient (damping, alpha or beta/gamma, tol_force, tol_disp, max_iter (40), newton); contact options as in tr.run (wheel, rail, mu, gauge, cant, e, nu, constant). record: #{ nodes, cables } every record_dt s (default dt) into `file` (CSV, default passage_N.csv). The model's state is left unchanged.",
+            example!("print(p);\nprint(p.max(\"dP/P\"));"),
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        move |m: &mut ModelRef, tr: Train, o: Map| -> Rr<PassageRef> { run(m, &tr, &o, &env).rhai() },
+    );
+
+    api.reg("time", super::Doc::Overload)
+        .register_into_engine(api.engine, |p: &mut PassageRef| -> Rr<Array> {
+            Ok(to_array(&p.0.bridge.time().rhai()?))
+        });
+    for (name, q) in [
+        ("disp", Quantity::Disp),
+        ("vel", Quantity::Vel),
+        ("acc", Quantity::Acc),
+    ] {
+        api.reg(name, super::Doc::Overload).register_into_engine(
+            api.engine,
+            move |p: &mut PassageRef, node: Dynamic, dir: &str| -> Rr<Array> {
+                let node = index(&node, &format!("{name}: node id")).rhai()?;
+                let d = dof_index(dir).rhai()?;
+                Ok(to_array(&p.0.bridge.series(node, q, d).rhai()?))
+            },
+        );
+    }
+    api.reg("tension", super::Doc::Overload)
+        .register_into_engine(
+            api.engine,
+            |p: &mut PassageRef, cable: Dynamic, seg: Dynamic| -> Rr<Array> {
+                let c = index(&cable, "tension: cable id").rhai()?;
+                let k = index(&seg, "tension: segment").rhai()?;
+                Ok(to_array(&p.0.bridge.tension(c, k).rhai()?))
+            },
+        );
+    api.reg("peak", super::Doc::Overload).register_into_engine(
+        api.engine,
+        |p: &mut PassageRef, node: Dynamic, dir: &str| -> Rr<f64> {
+            let node = index(&node, "peak: node id").rhai()?;
+            let d = dof_index(dir).rhai()?;
+            p.0.bridge.peak(node, d).rhai()
+        },
+    );
+    api.reg("history", super::Doc::Overload)
+        .register_into_engine(
+            api.engine,
+            |p: &mut PassageRef, what: &str, i: i64| -> Rr<Array> {
+                Ok(to_array(&history(&p.0.train, what, i).rhai()?))
+            },
+        );
+    api.reg("max", super::Doc::Overload)
+        .register_into_engine(api.engine, |p: &mut PassageRef, what: &str| -> Rr<f64> {
+            peak_of(&p.0.train, what).rhai()
+        });
+    api.reg("sperling", super::Doc::Overload)
+        .register_into_engine(
+            api.engine,
+            |p: &mut PassageRef, veh: i64, dir: &str| -> Rr<f64> {
+                sperling_of(&p.0.train, veh, dir).rhai()
+            },
+        );
+
+    api.reg(
+        "bridge",
+        doc(
+            "p.bridge() -> History",
+            "The bridge's history of a passage (everything a transient history answers: h.disp/vel/acc, h.tension, h.peak, h.envelope, h.save_csv, plot_history). The passage also answers p.time(), p.disp/vel/acc(node, dir), p.tension(cable, segment) and p.peak(node, dir) directly.",
+            example!("plot_history(p.bridge(), #{ file: \"mid.png\", series: [[n[5], \"uz\"]] });"),
+        ),
+    )
+    .register_into_engine(api.engine, |p: &mut PassageRef| -> HistoryRef {
+        HistoryRef(Arc::new(p.0.bridge.clone()))
+    });
+
+    api.reg(
+        "train",
+        doc(
+            "p.train() -> RunResults",
+            "The train's results of a passage (everything a rigid-track run answers: r.history, r.max, r.sperling, r.plot, r.save_csv). The passage also answers p.history(what, i), p.max(what) and p.sperling(vehicle, dir) directly: P, Q, Q/P, dP/P per wheel, H per wheelset, az, ay per car body.",
+            example!("print(p.history(\"P\", 0).len());\np.train().save_csv(\"wheels.csv\");"),
+        ),
+    )
+    .register_into_engine(api.engine, |p: &mut PassageRef| -> RunResults {
+        RunResults {
+            r: Arc::new(p.0.train.clone()),
+        }
+    });
+
+    api.reg(
+        "stats",
+        doc(
+            "p.stats() -> #{ steps, iterations, factorizations, coupling_iterations, coupling_max, start_iterations, vehicle_iterations, dofs, wall_time, force_balance }",
+            "What a passage did: time steps, bridge Newton iterations, numeric factorisations, coupling iterations (train trial steps) in total and the most in one step, iterations of the static start, the vehicles' Newton iterations, equations, wall time (s), and the largest force-balance error of the train over the steps, |ΣP − Σm(g + a_z)| / weight.",
+            example!("let s = p.stats();\nprint(s.coupling_iterations / s.steps);"),
+        ),
+    )
+    .register_into_engine(api.engine, |p: &mut PassageRef| stats_map(&p.0));
+}
