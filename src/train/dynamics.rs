@@ -65,9 +65,10 @@ pub struct VehicleDynamics {
     pub substeps: usize,
 }
 
-/// A Newton correction below this is converged (m or rad): 1 nm against contact
-/// compressions of about 0.1 mm.
-const TOL: f64 = 1.0e-9;
+/// A Newton correction below this is converged (m or rad): 0.1 nm against contact
+/// compressions of about 0.1 mm, so that the wheel forces balance the train's weight and
+/// inertia to about 1e-7.
+const TOL: f64 = 1.0e-10;
 const MAX_ITER: usize = 60;
 /// After this many iterations, rebuild the iteration matrix at the current state at every
 /// iteration (full Newton) until it converges.
@@ -357,8 +358,10 @@ impl VehicleDynamics {
                 self.ut = u;
                 self.at = (u - self.u) * a0 - self.v * a2 - self.a * a3;
                 self.vt = self.v + (self.a * (1.0 - GAMMA) + self.at * GAMMA) * dt;
-                // `contacts` hold the forces of the last iterate, less than TOL away
-                // (about k_Hertz · TOL ≈ 1 N): not worth one more evaluation
+                // the contacts of the converged state itself, so that the wheel forces and
+                // the accelerations reported balance (to the residual of that state)
+                let (ut, vt) = (self.ut, self.vt);
+                self.contact_forces(&ut, &vt, speed, rails, &mut f);
                 return Ok(());
             }
         }
