@@ -136,6 +136,12 @@ pub fn register(api: &mut Api) {
     .register_into_engine(api.engine, |m: &mut ModelRef, o: Map| -> Rr<TrackRef> {
         let spec = track_spec(&o).rhai()?;
         let mut s = m.write();
+        if s.state.u.iter().any(|u| *u != [0.0; 3]) {
+            return Err(Error::input(
+                "track: lay the track before m.statics / m.shape: the model has a solved state, and the track's new nodes (and the deck nodes its sleepers split off) would start from the undeformed geometry, out of equilibrium with it",
+            ))
+            .rhai();
+        }
         let t = lay_track(&mut s.model, &spec).rhai()?;
         Ok(TrackRef(Arc::new(t)))
     });

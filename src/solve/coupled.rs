@@ -348,8 +348,8 @@ impl TrainOnRails {
         }
     }
 
-    /// Rail states under the wheels at time `t` from the bridge motion `ts` (disp only when
-    /// `asm` is None: a static state) plus the irregularity.
+    /// Rail states under the wheels at time `t` from the bridge motion `ts` plus the
+    /// irregularity; with `asm` None, displacements only (a static state: zero rates).
     fn rail_states(&mut self, asm: Option<&Assembler>, ts: &TransientState, t: f64) -> Result<()> {
         let v = self.speed;
         let travelled = v * t;
@@ -360,13 +360,12 @@ impl TrainOnRails {
                 let d = map.interpolate(|n| node_disp(ts, n));
                 rs.y = d[1];
                 rs.z = d[2];
-                // slopes: dy/dx = θz, dz/dx = −θy
-                rs.vy = v * d[5];
-                rs.vz = -v * d[4];
                 if let Some(asm) = asm {
+                    // the rate the moving contact sees: material velocity plus the speed
+                    // times the slope (dy/dx = θz, dz/dx = −θy)
                     let vel = map.interpolate(|n| node_vel(asm, ts, n));
-                    rs.vy += vel[1];
-                    rs.vz += vel[2];
+                    rs.vy = vel[1] + v * d[5];
+                    rs.vz = vel[2] - v * d[4];
                 }
             }
             if let Some(irr) = &self.irr {

@@ -15,8 +15,9 @@
 //!   (global axes; the deck line is taken to run along +x).
 //! * The ballast's mass (density × `ballast_area` × sleeper spacing) is lumped on the deck
 //!   nodes under it, on the bridge only: the approach's ballast rests on the ground.
-//! * Rail torsion is held at the rail ends only (rx fixed at the first and last rail node);
-//!   the pads carry translations, as in the usual two-layer model.
+//! * The rails do not roll (rx fixed at every rail node): the pads carry translations only,
+//!   so nothing else would hold the roll of a rail hundreds of metres long, whose torsion
+//!   the usual two-layer model leaves out; the rails bend vertically and laterally.
 
 use crate::model::{ElementDef, Material, Model, Section};
 use crate::{Error, Result};
@@ -189,34 +190,39 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
         }
         beams.push(e);
     }
-    // Sleepers every `spacing` along x from the first deck node; split the deck beams there.
+    // Sleepers every `spacing` along x from the first deck node. A station within
+    // `snap` of a deck node sits on that node (its ballast spring reaches it through the
+    // rigid link's offset); the others split the deck beam there. Without the snap a split
+    // could leave a deck piece of a micrometre, whose stiffness ruins the conditioning.
     let x0 = model.nodes[spec.deck[0]][0];
     let x1 = model.nodes[*spec.deck.last().expect("two nodes")][0];
-    let tol = 1e-6 * spec.spacing;
-    let on_station = |x: f64| {
-        let k = ((x - x0) / spec.spacing).round();
-        (x - x0 - k * spec.spacing).abs() < tol
-    };
-    let mut stations_on_deck: Vec<(f64, usize)> = Vec::new();
-    for (k, &e) in beams.iter().enumerate() {
+    let snap = 0.1 * spec.spacing;
+    let nst = ((x1 - x0) / spec.spacing + 1e-9).floor() as usize;
+    let mut stations_on_deck: Vec<(f64, usize)> = Vec::with_capacity(nst + 1);
+    let mut splits: Vec<Vec<f64>> = vec![Vec::new(); beams.len()];
+    let mut k = 0;
+    for st in 0..=nst {
+        let x = x0 + st as f64 * spec.spacing;
+        while k + 1 < beams.len() && x >= model.nodes[spec.deck[k + 1]][0] {
+            k += 1;
+        }
         let (a, b) = (spec.deck[k], spec.deck[k + 1]);
         let (xa, xb) = (model.nodes[a][0], model.nodes[b][0]);
-        // Stations strictly inside the beam, as fractions from a to b.
-        let mut xs = Vec::new();
-        let mut st = ((xa - x0) / spec.spacing).floor() as i64;
-        loop {
-            let x = x0 + st as f64 * spec.spacing;
-            if x >= xb - tol {
-                break;
-            }
-            if x > xa + tol {
-                xs.push(x);
-            }
-            st += 1;
+        if x - xa < snap {
+            stations_on_deck.push((x, a));
+        } else if xb - x < snap {
+            stations_on_deck.push((x, b));
+        } else {
+            splits[k].push(x);
         }
+    }
+    for (k, &e) in beams.iter().enumerate() {
+        let xs = &splits[k];
         if xs.is_empty() {
             continue;
         }
+        let (a, b) = (spec.deck[k], spec.deck[k + 1]);
+        let (xa, xb) = (model.nodes[a][0], model.nodes[b][0]);
         // Fractions along the beam's own node order.
         let ElementDef::Beam { nodes, .. } = model.elements[e] else {
             unreachable!("checked above");
@@ -232,11 +238,6 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
             chain.reverse();
         }
         stations_on_deck.extend(xs.iter().copied().zip(chain[1..].iter().copied()));
-    }
-    for &n in &spec.deck {
-        if on_station(model.nodes[n][0]) {
-            stations_on_deck.push((model.nodes[n][0], n));
-        }
     }
     stations_on_deck.sort_by(|p, q| p.0.total_cmp(&q.0));
     let deck_at: Vec<usize> = stations_on_deck.iter().map(|p| p.1).collect();
@@ -260,8 +261,8 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     for k in (1..=napp).rev() {
         stations.push((x0 - k as f64 * spec.spacing, None, z_in));
     }
-    for &d in &deck_at {
-        stations.push((model.nodes[d][0], Some(d), model.nodes[d][2]));
+    for &(x, d) in &stations_on_deck {
+        stations.push((x, Some(d), model.nodes[d][2]));
     }
     let x_last = stations.last().map_or(x1, |s| s.0);
     for k in 1..=napp {
@@ -291,10 +292,10 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
             model.add_mass(d, spec.ballast_density * spec.ballast_area * spec.spacing)?;
         }
     }
-    for side in 0..2 {
-        let r = &track.rail_nodes[side];
-        model.fix(r[0], "rx")?;
-        model.fix(r[r.len() - 1], "rx")?;
+    for r in &track.rail_nodes {
+        for &n in r {
+            model.fix(n, "rx")?;
+        }
     }
     Ok(track)
 }

@@ -8,7 +8,7 @@
 //! [`VehicleDynamics::contacts`]; [`VehicleDynamics::commit`] accepts the trial state.
 //! Nothing is allocated per step.
 
-use super::vehicle::{wheelset_dof, VehicleParams, NDOF, NWS};
+use super::vehicle::{body_dof, wheelset_dof, VehicleParams, NDOF, NWS};
 use crate::contact::{ContactModel, RailState, WheelContact};
 use crate::{Error, Result};
 use nalgebra::{SMatrix, SVector};
@@ -170,42 +170,53 @@ impl VehicleDynamics {
 
     /// Rolling equilibrium under gravity on `rails`: the DOF velocities are zero but the
     /// wheels roll at the running speed, so the contact forces include the creep forces of
-    /// the contact geometry (spin, rolling-radius difference). Modified Newton with the
-    /// suspension stiffness plus the Hertz stiffness at the static load.
+    /// the contact geometry (spin, rolling-radius difference). Newton with the suspension
+    /// stiffness plus the contact tangent.
     fn equilibrate(&mut self, rails: &[RailState; NWHEELS]) -> Result<()> {
         let p0 = self.params.total_mass() * super::GRAVITY / NWHEELS as f64;
         let g = crate::contact::hertz::zhai_constant(
             crate::contact::profile::TreadKind::Conical,
             self.params.r0,
         );
-        let kh = 1.5 * p0.powf(1.0 / 3.0) / g;
-        let mut kt = self.k;
-        for w in 0..NWS {
-            let i = wheelset_dof(w);
-            kt[(i, i)] += 1.0e7; // lateral: the contact angles hold it; this only regularises
-            kt[(i + 1, i + 1)] += 2.0 * kh;
-            kt[(i + 2, i + 2)] += 2.0 * kh * self.params.b0 * self.params.b0;
-            kt[(i + 3, i + 3)] += 1.0e7;
-        }
-        let kinv = kt.try_inverse().ok_or_else(|| {
-            Error::input("vehicle: the static stiffness is singular (a motion is not held)")
-        })?;
-        let mut u = Vec31::zeros();
-        // start from the wheels compressed by the static load
+        // Start from the wheels compressed by the static load on the rails' mean height and
+        // the bodies carried with them (on a deflected track the rails are millimetres
+        // down: starting above them, off contact, the fixed-tangent iteration oscillates).
         let d0 = crate::contact::hertz::compression(p0, g);
+        let mut u = Vec31::zeros();
+        let mut mean = [0.0; 2];
         for w in 0..NWS {
-            u[wheelset_dof(w) + 1] = -d0;
+            let (l, r) = (&rails[2 * w], &rails[2 * w + 1]);
+            let (y, z) = (0.5 * (l.y + r.y), 0.5 * (l.z + r.z));
+            u[wheelset_dof(w)] = y;
+            u[wheelset_dof(w) + 1] = z - d0;
+            mean[0] += y / NWS as f64;
+            mean[1] += z / NWS as f64;
         }
+        for b in 0..3 {
+            u[body_dof(b)] = mean[0];
+            u[body_dof(b) + 1] = mean[1];
+        }
+        // Newton with the contact tangent (central differences; the rolling contact's creep
+        // terms couple lateral and yaw unsymmetrically, so a fixed symmetric guess spirals
+        // off), rebuilt every few iterations.
         let mut f = Vec31::zeros();
         let zero = Vec31::zeros();
+        let mut kinv = Mat::zeros();
         let mut res_norm = f64::INFINITY;
-        for _ in 0..400 {
+        for it in 0..200 {
+            if it % 5 == 0 {
+                let mut kt = self.k;
+                self.add_contact_tangent(&u, &zero, rails, 1.0, 0.0, &mut kt);
+                kinv = kt.try_inverse().ok_or_else(|| {
+                    Error::input("vehicle: the static stiffness is singular (a motion is not held)")
+                })?;
+            }
             self.contact_forces(&u, &zero, self.speed, rails, &mut f);
             let r = self.gravity + f - self.k * u;
             let du = kinv * r;
             u += du;
             res_norm = du.amax();
-            if res_norm < 1e-13 {
+            if !res_norm.is_finite() || res_norm < 1e-13 {
                 break;
             }
         }
@@ -223,6 +234,47 @@ impl VehicleDynamics {
         Ok(())
     }
 
+    /// Add `−ks ∂F/∂q − kd ∂F/∂q̇` of the wheel–rail forces of each wheelset at the state
+    /// `(u, v)` on `rails` to `ke` (central differences).
+    fn add_contact_tangent(
+        &self,
+        u: &Vec31,
+        v: &Vec31,
+        rails: &[RailState; NWHEELS],
+        ks: f64,
+        kd: f64,
+        ke: &mut Mat,
+    ) {
+        let mut pair = [WheelContact::default(); 2];
+        for w in 0..NWS {
+            let i = wheelset_dof(w);
+            let r = [rails[2 * w], rails[2 * w + 1]];
+            let q = [u[i], u[i + 1], u[i + 2], u[i + 3]];
+            let qd = [v[i], v[i + 1], v[i + 2], v[i + 3]];
+            pair.copy_from_slice(&self.contacts[2 * w..2 * w + 2]);
+            for j in 0..4 {
+                for (h, scale, rate) in [(1.0e-7, ks, false), (1.0e-5, kd, true)] {
+                    if scale == 0.0 {
+                        continue;
+                    }
+                    let (mut qp, mut qm, mut dp, mut dm) = (q, q, qd, qd);
+                    if rate {
+                        dp[j] += h;
+                        dm[j] -= h;
+                    } else {
+                        qp[j] += h;
+                        qm[j] -= h;
+                    }
+                    let fp = self.contact.wheelset(&qp, &dp, self.speed, &r, &mut pair);
+                    let fm = self.contact.wheelset(&qm, &dm, self.speed, &r, &mut pair);
+                    for k in 0..4 {
+                        ke[(i + k, i + j)] -= scale * (fp[k] - fm[k]) / (2.0 * h);
+                    }
+                }
+            }
+        }
+    }
+
     /// Effective matrix of the modified Newton iteration, inverted: K + a0 M + a1 C plus
     /// the tangent of the wheel–rail forces of each wheelset (stiffness −∂F/∂q and damping
     /// −∂F/∂q̇, by central differences) at the state `(u, v)` on `rails`.
@@ -233,31 +285,7 @@ impl VehicleDynamics {
         for i in 0..NDOF {
             ke[(i, i)] += a0 * self.m[i];
         }
-        let mut pair = [WheelContact::default(); 2];
-        for w in 0..NWS {
-            let i = wheelset_dof(w);
-            let r = [rails[2 * w], rails[2 * w + 1]];
-            let q = [u[i], u[i + 1], u[i + 2], u[i + 3]];
-            let qd = [v[i], v[i + 1], v[i + 2], v[i + 3]];
-            pair.copy_from_slice(&self.contacts[2 * w..2 * w + 2]);
-            for j in 0..4 {
-                for (h, scale) in [(1.0e-7, 1.0), (1.0e-5, a1)] {
-                    let (mut qp, mut qm, mut dp, mut dm) = (q, q, qd, qd);
-                    if scale == 1.0 {
-                        qp[j] += h;
-                        qm[j] -= h;
-                    } else {
-                        dp[j] += h;
-                        dm[j] -= h;
-                    }
-                    let fp = self.contact.wheelset(&qp, &dp, self.speed, &r, &mut pair);
-                    let fm = self.contact.wheelset(&qm, &dm, self.speed, &r, &mut pair);
-                    for k in 0..4 {
-                        ke[(i + k, i + j)] -= scale * (fp[k] - fm[k]) / (2.0 * h);
-                    }
-                }
-            }
-        }
+        self.add_contact_tangent(u, v, rails, 1.0, a1, &mut ke);
         self.kinv = ke
             .try_inverse()
             .ok_or_else(|| Error::input("vehicle: the effective stiffness matrix is singular"))?;
