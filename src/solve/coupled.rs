@@ -16,14 +16,14 @@
 //!    rail element's nodes; the irregularity is added; every vehicle makes a trial step on
 //!    those rail states (contact model of [`crate::contact`]) and returns its wheel–rail
 //!    forces `F̃`.
-//! 4. The loads on the rails move towards `F̃` with a relaxation factor per wheel and
-//!    direction: `F ← F + ω (F̃ − F)`, with ω from the secant (Aitken's Δ²) of that
-//!    component's own residual `F̃ − F` over the last two iterations, clamped to
-//!    [0.01, 1], starting each step from the last step's value. Under a wheel, the contact
-//!    (Hertz, ~1e9 N/m) is stiffer than the rail (pads and the rail's inertia, ~1e8–1e9 N/m)
-//!    so plain iteration (ω = 1) diverges; the interface Jacobian is nearly diagonal — wheels
-//!    interact weakly through the track — so the per-component secant acts as a diagonal
-//!    quasi-Newton update and converges in a few iterations.
+//! 4. The loads on the rails are updated by interface quasi-Newton with inverse least
+//!    squares ([`Iqn`], IQN-ILS), which learns the interface Jacobian from the iterations of
+//!    this and the last few steps. Under a wheel the contact (Hertz, ~1e9 N/m) is stiffer
+//!    than the rail (pads and the rail's inertia, ~1e8–1e9 N/m), so plain iteration
+//!    (`F ← F̃`) diverges, and neighbouring wheels (0.9 m apart across a coupler) interact
+//!    through the rail, which a relaxation factor per wheel (Aitken) handled poorly: on the
+//!    quickstart bridge with eleven vehicles it took 12.6 iterations per step against 4.4
+//!    with IQN-ILS.
 //! 5. Back to 2 until the bridge has converged and, for every wheel, the force change
 //!    `|F̃ − F|` is at most `tol_wheel` × the mean static wheel load and the rail motion
 //!    under it changed by at most `tol_rail` since the last iteration.
@@ -36,7 +36,10 @@
 //! track model): the contact forces are applied at the rail axis without their moment, and
 //! the roll seen by the wheels is zero. The rail's vertical (lateral) velocity at a wheel is
 //! the total rate seen by the moving contact: the material velocity plus the speed times
-//! the rail's slope, as for the irregularity on a rigid track.
+//! the rail's slope, as for the irregularity on a rigid track. The rails are laid on the
+//! start state (the bridge under its dead load), so their motion is measured from it: a
+//! dead-load sag or a kink at a support is not a bump the wheels ride over (the rails were
+//! laid straight on the deflected deck).
 //!
 //! # Start
 //!
@@ -48,6 +51,7 @@
 use super::assembly::{Assembler, NodeVec};
 use super::beamline::{BeamLine, PointMap};
 use super::dofs::{NodeDofs, NONE};
+use super::iqn::Iqn;
 use super::newmark::{Interaction, Newmark, TransientOptions, TransientState};
 use super::state::State;
 use super::statics::{StaticSolver, StaticsOptions};
@@ -164,8 +168,11 @@ pub struct Passage {
     pub stats: PassageStats,
 }
 
-/// Initial value of the relaxation factors.
-const OMEGA0: f64 = 0.5;
+/// Relaxation of the first coupling iteration of the run (before IQN-ILS has columns).
+const OMEGA0: f64 = 0.3;
+/// IQN-ILS: columns kept, and from how many past steps.
+const IQN_COLUMNS: usize = 40;
+const IQN_REUSE: usize = 8;
 
 /// The train on the rails: the [`Interaction`] that the bridge's Newmark iterates with.
 pub struct TrainOnRails {
@@ -180,6 +187,10 @@ pub struct TrainOnRails {
     /// x of the irregularity's origin.
     irr_origin: f64,
     lead_in: f64,
+    /// Displacement and rotation vector of every node in the state the rails were laid
+    /// on (the start state, before the train): the rails' own geometry is straight there,
+    /// so the wheels see the motion from it.
+    laid: Vec<NodeVec>,
     xs: Vec<f64>,
     maps: Vec<Option<PointMap>>,
     rails: Vec<RailState>,
@@ -188,9 +199,10 @@ pub struct TrainOnRails {
     load: Vec<[f64; 3]>,
     committed: Vec<[f64; 3]>,
     before: Vec<[f64; 3]>,
-    resid: Vec<[f64; 3]>,
-    omega: Vec<[f64; 3]>,
-    omega_committed: Vec<[f64; 3]>,
+    /// The interface quasi-Newton update of the loads, and its flat work vectors.
+    iqn: Iqn,
+    x: Vec<f64>,
+    xt: Vec<f64>,
     iter: usize,
     tol_force: f64,
     tol_rail: f64,
@@ -208,8 +220,8 @@ pub struct TrainOnRails {
 fn wheel_force(c: &crate::contact::WheelContact) -> [f64; 3] {
     let mut f = [0.0; 3];
     for p in c.patches.iter().filter(|p| p.active) {
-        for d in 0..3 {
-            f[d] += p.force[d];
+        for (a, b) in f.iter_mut().zip(&p.force) {
+            *a += b;
         }
     }
     f
@@ -244,13 +256,16 @@ fn nodal_loads(map: &PointMap, f: &[f64; 3]) -> [(usize, NodeVec); 2] {
 
 impl TrainOnRails {
     /// Set up `train` on `rails` of `model` (vehicles in rolling equilibrium on rigid
-    /// rails, not yet on the bridge: see [`TrainOnRails::rest`]).
+    /// rails, not yet on the bridge: see [`TrainOnRails::rest`]). `start` is the state the
+    /// rails were laid on; the run lasts `duration` s from the front at `front0`.
+    #[allow(clippy::too_many_arguments)] // the setting of a passage, each needed once
     pub fn new(
         model: &Model,
         asm: &Assembler,
         rails: &Rails,
         train: &Train,
         opts: &PassageOptions,
+        start: &State,
         front0: f64,
         duration: f64,
     ) -> Result<Self> {
@@ -303,6 +318,17 @@ impl TrainOnRails {
             }
         }
         let p0 = train.weight() / nw as f64;
+        let laid = (0..model.nodes.len())
+            .map(|n| {
+                let u = start.u.get(n).copied().unwrap_or([0.0; 3]);
+                let r = if n < start.u.len() {
+                    start.rotation_vector(n)
+                } else {
+                    [0.0; 3]
+                };
+                [u[0], u[1], u[2], r[0], r[1], r[2]]
+            })
+            .collect();
         Ok(TrainOnRails {
             lines,
             origin,
@@ -312,6 +338,7 @@ impl TrainOnRails {
             irr: opts.irregularity.clone(),
             irr_origin,
             lead_in: opts.lead_in,
+            laid,
             xs: vec![0.0; nw / 2],
             maps: vec![None; nw],
             rails: vec![RailState::default(); nw],
@@ -319,9 +346,9 @@ impl TrainOnRails {
             load: vec![[0.0; 3]; nw],
             committed: vec![[0.0; 3]; nw],
             before: vec![[0.0; 3]; nw],
-            resid: vec![[0.0; 3]; nw],
-            omega: vec![[OMEGA0; 3]; nw],
-            omega_committed: vec![[OMEGA0; 3]; nw],
+            iqn: Iqn::new(3 * nw, IQN_COLUMNS, IQN_REUSE),
+            x: vec![0.0; 3 * nw],
+            xt: vec![0.0; 3 * nw],
             iter: 0,
             tol_force: opts.tol_wheel * p0,
             tol_rail: opts.tol_rail,
@@ -357,7 +384,11 @@ impl TrainOnRails {
         for k in 0..self.rails.len() {
             let mut rs = RailState::default();
             if let Some(map) = &self.maps[k] {
-                let d = map.interpolate(|n| node_disp(ts, n));
+                let laid = &self.laid;
+                let d = map.interpolate(|n| {
+                    let (now, l) = (node_disp(ts, n), laid[n]);
+                    std::array::from_fn(|i| now[i] - l[i])
+                });
                 rs.y = d[1];
                 rs.z = d[2];
                 if let Some(asm) = asm {
@@ -494,7 +525,7 @@ impl Interaction for TrainOnRails {
                 l[d] = c[d] + w * (c[d] - b[d]);
             }
         }
-        self.omega.copy_from_slice(&self.omega_committed);
+        self.iqn.next_step();
         self.add_loads(fext);
         Ok(())
     }
@@ -526,17 +557,10 @@ impl Interaction for TrainOnRails {
                 let (rs, rp) = (&self.rails[k], &self.rails_prev[k]);
                 let dr = (rs.y - rp.y).abs().max((rs.z - rp.z).abs());
                 let mut df = 0.0f64;
-                for dd in 0..3 {
-                    let r = -f[dd] - self.load[k][dd];
-                    df = df.max(r.abs());
-                    if !first {
-                        let den = r - self.resid[k][dd];
-                        if den.abs() > 1e-12 * (1.0 + r.abs()) {
-                            self.omega[k][dd] =
-                                (-self.omega[k][dd] * self.resid[k][dd] / den).clamp(0.01, 1.0);
-                        }
-                    }
-                    self.resid[k][dd] = r;
+                for (dd, fd) in f.iter().enumerate() {
+                    self.xt[3 * k + dd] = -fd;
+                    self.x[3 * k + dd] = self.load[k][dd];
+                    df = df.max((-fd - self.load[k][dd]).abs());
                 }
                 if df > self.tol_force || (!first && dr > self.tol_rail) {
                     settled = false;
@@ -550,11 +574,12 @@ impl Interaction for TrainOnRails {
         if settled {
             return Ok(true);
         }
+        self.iqn.update(&mut self.x, &self.xt, OMEGA0);
         for k in 0..self.load.len() {
             let mut dl = [0.0; 3];
             for (d, x) in dl.iter_mut().enumerate() {
-                *x = self.omega[k][d] * self.resid[k][d];
-                self.load[k][d] += *x;
+                *x = self.x[3 * k + d] - self.load[k][d];
+                self.load[k][d] = self.x[3 * k + d];
             }
             if let Some(map) = &self.maps[k] {
                 changes.extend(nodal_loads(map, &dl));
@@ -567,12 +592,12 @@ impl Interaction for TrainOnRails {
         self.train.commit();
         self.before.copy_from_slice(&self.committed);
         self.committed.copy_from_slice(&self.load);
-        self.omega_committed.copy_from_slice(&self.omega);
         self.coupling_max = self.coupling_max.max(self.iter.saturating_sub(1));
         self.steps += 1;
     }
 
     fn revert(&mut self) {
+        self.iqn.reject_step();
         self.train.revert();
         self.load.copy_from_slice(&self.committed);
     }
@@ -635,9 +660,10 @@ pub fn passage(
     tropts.duration = duration.max(tropts.dt);
     tropts.moving = None;
     let asm = Assembler::new(model)?;
-    let mut coupling = TrainOnRails::new(model, &asm, rails, train, opts, front0, duration)?;
     let mut state = start.clone();
     state.extend_to(model);
+    let mut coupling =
+        TrainOnRails::new(model, &asm, rails, train, opts, &state, front0, duration)?;
     let start_iterations = coupling.rest(model, &mut state)?;
     let extra = coupling.start_loads(model.nodes.len());
     let (mut nm, mut ts) = Newmark::with_load(model, &state, &tropts, Some(&extra))?;

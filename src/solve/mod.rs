@@ -9,6 +9,7 @@ pub mod beamline;
 pub mod coupled;
 pub mod dofs;
 pub mod eigen;
+pub mod iqn;
 pub mod linear;
 pub mod modal;
 pub mod moving;
