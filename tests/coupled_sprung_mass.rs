@@ -612,36 +612,26 @@ fn sprung_mass_on_simply_supported_beam_with_half_the_step() {
 }
 
 /// Requirement: a passage that starts from the self-weight state (m.gravity, m.statics)
-/// runs the wheels on the deflected beam: the start state's midspan deflection is the
-/// Euler–Bernoulli 5μgL⁴/(384EI) (to 1e-4), and the train-induced midspan deflection and
-/// the car-body acceleration histories are within 2 % of the reference peak of the modal
-/// solution in which the vehicle rides on the self-weight sag as its rail profile (the
-/// printout shows how far they are from the straight-rail benchmark).
+/// lays the rails straight on the deflected beam: the start state's midspan deflection is
+/// the Euler–Bernoulli 5μgL⁴/(384EI) (to 1e-4), and the train-induced midspan deflection
+/// and the car-body acceleration histories are within 2 % of the reference peak of the
+/// straight-rail modal solution, not of the one riding over the dead-load sag (printed).
 #[test]
-fn sprung_mass_on_beam_under_self_weight_rides_on_the_sag() {
-    // This run takes several seconds, not a fraction of one: the rails under the wheels
-    // sink ~50 µm per step on the end slopes, three times the static Hertz compression of
-    // these light wheels, and the vehicle's modified Newton needs ~20 iterations a step.
+fn sprung_mass_on_beam_under_self_weight_sees_straight_rails() {
     let dt = 1.0e-3;
     let run = run_passage(dt, true);
     print_stats("self-weight", &run);
     let sag_mid = 5.0 * MU * G * L.powi(4) / (384.0 * E * I);
     eprintln!(
-        "self-weight: start midspan deflection {:.5} mm (Euler–Bernoulli {:.5} mm), end slope {:.3e} rad",
+        "self-weight: start midspan deflection {:.5} mm (Euler–Bernoulli {:.5} mm)",
         run.w0 * 1e3,
         sag_mid * 1e3,
-        MU * G * L.powi(3) / (24.0 * E * I)
     );
     assert!((run.w0 - sag_mid).abs() <= 1e-4 * sag_mid);
     let steps = run.t.len() - 1;
-    let r = Reference::vehicle(20, sag).solve(dt, steps, 20);
-    let e = compare("self-weight", &run, &r, dt);
     let straight = Reference::vehicle(20, no_rail).solve(dt, steps, 20);
-    compare(
-        "self-weight run vs straight-rail reference",
-        &run,
-        &straight,
-        dt,
-    );
+    let e = compare("self-weight vs straight rails", &run, &straight, dt);
+    let r = Reference::vehicle(20, sag).solve(dt, steps, 20);
+    compare("self-weight run vs riding over the sag", &run, &r, dt);
     assert_within_2_percent("self-weight", e);
 }
