@@ -6,7 +6,8 @@
 //! model of the inverse Jacobian; the next iterate is `x̃ + W c` with `c = argmin ‖V c + r‖`.
 //! Columns of the last few time steps are kept, so a step starts with the Jacobian learned
 //! before (the wheels move a few centimetres per step). Columns that are nearly dependent on
-//! newer ones are skipped (modified Gram–Schmidt with a drop tolerance). Allocation-free
+//! newer ones are skipped (modified Gram–Schmidt with a drop tolerance); a correction ten times
+//! the residual drops every column and falls back to relaxation. Allocation-free
 //! once the column pool has filled.
 
 /// The IQN-ILS state.
@@ -27,7 +28,11 @@ pub struct Iqn {
     kept: Vec<usize>,
     rhs: Vec<f64>,
     c: Vec<f64>,
+    rhs_full: Vec<f64>,
 }
+
+/// Largest accepted ratio of the quasi-Newton correction to the residual.
+const MAX_GAIN: f64 = 10.0;
 
 impl Iqn {
     /// For vectors of length `n`, keeping at most `max_cols` columns from the current and
@@ -48,6 +53,7 @@ impl Iqn {
             kept: Vec::with_capacity(max_cols),
             rhs: vec![0.0; max_cols],
             c: vec![0.0; max_cols],
+            rhs_full: vec![0.0; n],
         }
     }
 
@@ -153,13 +159,35 @@ impl Iqn {
             }
             self.c[i] = s / self.rmat[i * m + i];
         }
-        // x = x̃ + W c
-        x.copy_from_slice(xt);
-        for (i, &j) in self.kept.iter().enumerate() {
-            let ci = self.c[i];
-            for (xv, wv) in x.iter_mut().zip(&self.cols[j].1) {
-                *xv += ci * wv;
-            }
+        // x = x̃ + W c, unless the model has gone wrong: a correction W c much larger than
+        // the residual (or not finite) means the columns no longer describe the Jacobian;
+        // then forget them and relax.
+        let rn = self.r_prev.iter().map(|a| a * a).sum::<f64>().sqrt();
+        let mut wc2 = 0.0;
+        for i in 0..n {
+            let s: f64 = self
+                .kept
+                .iter()
+                .enumerate()
+                .map(|(k, &j)| self.c[k] * self.cols[j].1[i])
+                .sum();
+            self.rhs_full[i] = s;
+            wc2 += s * s;
+        }
+        if !(wc2.is_finite() && wc2.sqrt() <= MAX_GAIN * rn) {
+            self.clear();
+            relax(x, &self.r_prev, omega);
+            return;
+        }
+        for i in 0..n {
+            x[i] = xt[i] + self.rhs_full[i];
+        }
+    }
+
+    /// Forget every column.
+    fn clear(&mut self) {
+        while let Some((v, w, _)) = self.cols.pop() {
+            self.spare.push((v, w));
         }
     }
 }

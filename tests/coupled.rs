@@ -1,0 +1,225 @@
+//! The train–bridge coupling (`m.passage`): a standing train against the bridge's statics
+//! under the static wheel loads, a very stiff bridge against the rigid-track run, the
+//! train's force balance, the time-step convergence, and the errors a user can meet.
+
+use rhai::{Dynamic, Map};
+use stayrail::script::{create_engine, ScriptEnv};
+
+/// A 60 m simply supported concrete deck (30 beams) with the paper's ballasted track laid on
+/// it (sleepers every 0.5 m, 30 m of approach each side), as Rhai source defining `bridge()`.
+const BRIDGE: &str = r#"
+import "vehicles" as lib;
+fn bridge() {
+    let m = model();
+    m.gravity(9.81);
+    let c = material(#{ e: 3.45e10, rho: 2500 });
+    let s = section(#{ a: 6.0, iy: 5.0, iz: 40.0, j: 10.0 });
+    let d = [];
+    for i in 0..=30 { d.push(m.node(i * 2.0, 0, 0)); }
+    for i in 0..30 { m.beam(d[i], d[i + 1], c, s); }
+    m.fix(d[0], "x y z rx");
+    m.fix(d[30], "y z rx");
+    let t = m.track(#{ deck: d, spacing: 0.5, approach: 30.0 });
+    m.statics();
+    #{ m: m, t: t, d: d }
+}
+"#;
+
+fn eval(src: &str) -> Map {
+    let dir = std::env::temp_dir().join("stayrail_coupled_tests");
+    let (engine, _) = create_engine(ScriptEnv::new(dir, None));
+    let full = format!("{BRIDGE}\n{src}");
+    match engine.eval::<Dynamic>(&full) {
+        Ok(v) => v.cast::<Map>(),
+        Err(e) => panic!("script failed: {e}"),
+    }
+}
+
+fn num(m: &Map, k: &str) -> f64 {
+    m[k].as_float()
+        .unwrap_or_else(|_| panic!("{k} is not a number"))
+}
+
+fn err(src: &str) -> String {
+    let dir = std::env::temp_dir().join("stayrail_coupled_tests");
+    let (engine, _) = create_engine(ScriptEnv::new(dir, None));
+    engine
+        .run(&format!("{BRIDGE}\n{src}"))
+        .expect_err("the script should fail")
+        .to_string()
+}
+
+/// Requirement: a train standing still on the bridge gives the same deck deflections as
+/// the bridge under the static wheel loads (the vehicles' own statics, applied as nodal
+/// loads on the rail nodes under the axles), to 1e-3 of the largest train deflection.
+#[test]
+fn standing_train_deflects_the_deck_as_its_static_wheel_loads() {
+    let r = eval(
+        r#"
+        // axles 2.5 and 17.5 m apart: every wheel over a rail node (sleepers every 0.5 m)
+        let v = lib::hs_car().params();
+        v.lt = 1.25;
+        v.lc = 8.75;
+        let tr = train([vehicle(v)]);
+        let axles = tr.axle_positions();
+        let front = 20.0 + axles[0];
+        let b = bridge();
+        let before = [];
+        for n in b.d { before.push(b.m.disp(n)[2]); }
+        let p = b.m.passage(tr, #{ track: b.t, speed: 0.0, start: front, duration: 0.02, record: #{ nodes: b.d } });
+        let ref = bridge();
+        let loads = tr.static_wheel_loads();
+        for (a, i) in axles {
+            let x = front - a;
+            for side in ["left", "right"] {
+                let found = false;
+                for n in ref.t.rail_nodes(side) {
+                    if (ref.m.coords(n)[0] - x).abs() < 1e-9 {
+                        let w = if side == "left" { loads[i][0] } else { loads[i][1] };
+                        ref.m.load(n, [0.0, 0.0, -w, 0.0, 0.0, 0.0]);
+                        found = true;
+                    }
+                }
+                if !found { throw `no rail node at axle x = ${x}`; }
+            }
+        }
+        ref.m.statics();
+        let worst = 0.0; let peak = 0.0;
+        for (n, i) in b.d {
+            let u = p.disp(n, "uz");
+            let w_pass = u[u.len() - 1] - before[i];
+            let w_ref = ref.m.disp(n)[2] - before[i];
+            worst = max(worst, (w_pass - w_ref).abs());
+            peak = max(peak, w_ref.abs());
+        }
+        #{ worst: worst, peak: peak, balance: p.stats().force_balance }
+        "#,
+    );
+    let (worst, peak) = (num(&r, "worst"), num(&r, "peak"));
+    eprintln!("standing train: peak deflection {peak:.4e} m, largest difference {worst:.3e} m");
+    assert!(peak > 1e-4, "the train should deflect the deck: {peak}");
+    assert!(worst <= 1e-3 * peak, "{worst} vs {peak}");
+}
+
+/// Requirement: a vehicle on a bridge made very stiff reproduces the rigid-track run: the
+/// wheel forces over a cosine dip agree to 1 % of the largest wheel force, sample by
+/// sample, and the train's wheel forces balance its weight and inertia to 1e-6 at every
+/// step.
+#[test]
+fn very_stiff_bridge_reproduces_the_rigid_track_run() {
+    let r = eval(
+        r#"
+        let tr = train([lib::hs_car()]);
+        let m = model();
+        let steel = material(#{ e: 2.0e16, rho: 100.0 });
+        let s = section(#{ a: 1.0, iy: 10.0, iz: 10.0, j: 10.0 });
+        let n = [];
+        for i in 0..=60 { n.push(m.node(i * 2.0, 0, 0)); }
+        for i in 0..60 { m.beam(n[i], n[i + 1], steel, s); }
+        m.fix(n[0], "x y z rx");
+        m.fix(n[60], "y z rx");
+        m.gravity(9.81);
+        m.statics();
+        let dip = cosine_dip(#{ length: 200.0, start: 45.0, dip_length: 2.0, depth: 0.002 });
+        let v = 30.0;
+        let dist = 45.0;
+        let p = m.passage(tr, #{ rails: [n, n], speed: v, start: 35.0, duration: dist / v,
+                                 irregularity: dip, lead_in: 5.0, record_dt: 0.002 });
+        let r = tr.run(#{ speed: v, distance: dist, dt: 0.001, irregularity: dip, lead_in: 5.0, record_dt: 0.002 });
+        let worst = 0.0; let peak = 0.0;
+        for w in 0..8 {
+            let a = p.history("P", w);
+            let b = r.history("P", w);
+            if a.len() != b.len() { throw `lengths ${a.len()} vs ${b.len()}`; }
+            for k in 0..a.len() {
+                worst = max(worst, (a[k] - b[k]).abs());
+                peak = max(peak, b[k].abs());
+            }
+        }
+        #{ worst: worst, peak: peak, dpp: r.max("dP/P"), balance: p.stats().force_balance }
+        "#,
+    );
+    let (worst, peak) = (num(&r, "worst"), num(&r, "peak"));
+    eprintln!(
+        "stiff bridge vs rigid track: peak P {peak:.1} N, largest difference {worst:.3} N ({:.3}%), dP/P {:.3}, force balance {:.2e}",
+        100.0 * worst / peak,
+        num(&r, "dpp"),
+        num(&r, "balance")
+    );
+    assert!(num(&r, "dpp") > 0.05, "the dip should excite the wheels");
+    assert!(worst <= 0.01 * peak);
+    assert!(num(&r, "balance") <= 1e-6);
+}
+
+/// Requirement: halving the default time step (0.001 s) changes the peak deck acceleration
+/// at midspan and the peak wheel force by less than 1 %.
+#[test]
+fn halving_the_step_changes_the_peaks_by_less_than_one_percent() {
+    let r = eval(
+        r#"
+        let tr = train([lib::hs_car()]);
+        let out = #{};
+        for dt in [0.001, 0.0005] {
+            let b = bridge();
+            let mid = b.d[15];
+            let p = b.m.passage(tr, #{ track: b.t, speed: kmh(200), dt: dt,
+                                       record: #{ nodes: [mid] }, record_dt: 0.001,
+                                       damping: #{ zeta: 0.02, f1: 3.0, f2: 30.0 } });
+            let acc = 0.0;
+            for a in p.acc(mid, "uz") { acc = max(acc, a.abs()); }
+            let pk = 0.0;
+            for w in 0..8 { for x in p.history("P", w) { pk = max(pk, x); } }
+            out[`acc${dt}`] = acc;
+            out[`p${dt}`] = pk;
+            out[`it${dt}`] = p.stats().coupling_iterations / p.stats().steps;
+        }
+        out
+        "#,
+    );
+    let (a1, a2) = (num(&r, "acc0.001"), num(&r, "acc0.0005"));
+    let (p1, p2) = (num(&r, "p0.001"), num(&r, "p0.0005"));
+    eprintln!(
+        "dt 1 ms vs 0.5 ms: deck acceleration {a1:.4} vs {a2:.4} m/s² ({:.3}%), wheel force {p1:.1} vs {p2:.1} N ({:.3}%)",
+        100.0 * (a1 / a2 - 1.0),
+        100.0 * (p1 / p2 - 1.0)
+    );
+    assert!(a2 > 0.0 && (a1 / a2 - 1.0).abs() < 0.01);
+    assert!((p1 / p2 - 1.0).abs() < 0.01);
+}
+
+/// Requirement: a step that will not converge stops the passage with the time, the bridge
+/// residual and the worst wheel with its force change; wrong options are named.
+#[test]
+fn passage_errors_name_the_step_the_wheel_and_the_option() {
+    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           b.m.passage(tr, #{ track: b.t, speed: 50.0, max_iter: 2, start: 40.0 });"#);
+    assert!(
+        e.contains("coupled step 1 (t = 0.001000 s) did not converge in 2 iterations")
+            && e.contains("wheel–rail: largest force change")
+            && e.contains("at vehicle 0 axle"),
+        "{e}"
+    );
+    let e = err(
+        r#"let b = bridge(); let tr = train([lib::hs_car(), lib::hs_car()]);
+           b.m.passage(tr, #{ track: b.t, speed: 50.0 });"#,
+    );
+    assert!(
+        e.contains("but the track's rails span only") && e.contains("longer 'approach'"),
+        "{e}"
+    );
+    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           b.m.passage(tr, #{ track: b.t, rails: [b.d, b.d], speed: 50.0 });"#);
+    assert!(e.contains("give 'track' or 'rails', not both"), "{e}");
+    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           b.m.passage(tr, #{ track: b.t, sped: 50.0 });"#);
+    assert!(
+        e.contains("unknown key 'sped'") && e.contains("speed"),
+        "{e}"
+    );
+    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           b.m.passage(tr, #{ track: b.t, speed: 0.0 });"#);
+    assert!(
+        e.contains("a standing train (speed 0) needs a 'duration'"),
+        "{e}"
+    );
+}
