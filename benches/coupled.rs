@@ -340,18 +340,19 @@ fn run_case(
     };
     let asm = Assembler::new(model).unwrap();
     let rails = Rails::of_track(s.track);
+    let mut state = s.selfweight.clone();
+    state.extend_to(model);
     let mut tor = TrainOnRails::new(
         model,
         &asm,
         &rails,
         s.train,
         &opts,
+        &state,
         s.front0,
         tropts.duration,
     )
     .unwrap();
-    let mut state = s.selfweight.clone();
-    state.extend_to(model);
     let t = Instant::now();
     let start_it = tor.rest(model, &mut state).unwrap();
     eprintln!(
