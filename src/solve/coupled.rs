@@ -455,7 +455,11 @@ impl TrainOnRails {
         self.place(0.0);
         let mut solver = StaticSolver::new(model)?;
         let base: Vec<NodeVec> = solver.load_mut().to_vec();
-        let opts = StaticsOptions::default();
+        // 1e-8: the default 1e-9 sits at the round-off floor of a long track model
+        let opts = StaticsOptions {
+            tol_force: 1e-8,
+            ..StaticsOptions::default()
+        };
         let neq = solver.asm.neq();
         let mut ts = TransientState {
             state: state.clone(),
