@@ -6,7 +6,10 @@
 // acceleration at the west midspan, the tension of the longest stay, and the wheel forces
 // of the first wheelset (left wheel).
 //
-//   cargo run --release -- run scripts/passage_mecs_oecs.rhai      (about 10 minutes)
+//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 10 minutes)
+//
+// scripts/long/ holds runs too long for the test suite (which runs every script in
+// scripts/); this one has not yet been run to the end.
 
 import "bridges" as bridges;
 import "vehicles" as lib;
