@@ -338,13 +338,11 @@ fn run_case(
         tol_rail: s.tol.1,
         record_every: 1,
     };
-    let asm = Assembler::new(model).unwrap();
     let rails = Rails::of_track(s.track);
     let mut state = s.selfweight.clone();
     state.extend_to(model);
     let mut tor = TrainOnRails::new(
         model,
-        &asm,
         &rails,
         s.train,
         &opts,

@@ -73,6 +73,18 @@ pub struct WheelContact {
 }
 
 impl WheelContact {
+    /// Force of the rail on the wheel, all patches summed (N, track axes); the rail
+    /// receives its opposite.
+    pub fn force(&self) -> [f64; 3] {
+        let mut f = [0.0; 3];
+        for p in self.patches.iter().filter(|p| p.active) {
+            for (a, b) in f.iter_mut().zip(&p.force) {
+                *a += b;
+            }
+        }
+        f
+    }
+
     /// Vertical wheel force P (N, upward on the wheel).
     pub fn vertical(&self) -> f64 {
         self.patches.iter().map(|p| p.force[2]).sum()

@@ -50,7 +50,6 @@
 
 use super::assembly::{Assembler, NodeVec};
 use super::beamline::{BeamLine, PointMap};
-use super::dofs::{NodeDofs, NONE};
 use super::iqn::Iqn;
 use super::newmark::{Interaction, Newmark, TransientOptions, TransientState};
 use super::state::State;
@@ -212,35 +211,13 @@ pub struct TrainOnRails {
     pub coupling_max: usize,
     /// Worst wheel of the last update: (wheel, force change, rail change).
     worst: (usize, f64, f64),
-    /// Steps committed (for the load extrapolation).
-    steps: usize,
 }
 
-/// Force of the rail on the wheel's patches, summed; the rail receives its opposite.
-fn wheel_force(c: &crate::contact::WheelContact) -> [f64; 3] {
-    let mut f = [0.0; 3];
-    for p in c.patches.iter().filter(|p| p.active) {
-        for (a, b) in f.iter_mut().zip(&p.force) {
-            *a += b;
-        }
-    }
-    f
-}
-
-/// The six motions of node `n` (displacement, rotation vector) and its velocity.
-fn node_disp(ts: &TransientState, n: usize) -> NodeVec {
-    let u = ts.state.u[n];
-    let r = ts.state.rotation_vector(n);
+/// The six motions of node `n`: displacement and rotation vector.
+fn node_disp(state: &State, n: usize) -> NodeVec {
+    let u = state.u[n];
+    let r = state.rotation_vector(n);
     [u[0], u[1], u[2], r[0], r[1], r[2]]
-}
-
-fn node_vel(asm: &Assembler, ts: &TransientState, n: usize) -> NodeVec {
-    match asm.dofs.nodes[n] {
-        NodeDofs::Own(eq) => {
-            std::array::from_fn(|d| if eq[d] == NONE { 0.0 } else { ts.vel[eq[d]] })
-        }
-        NodeDofs::Slave { .. } => [0.0; 6],
-    }
 }
 
 /// The nodal loads `C_kᵀ [f, 0]` of a point force `f` for each of the map's two nodes.
@@ -257,11 +234,10 @@ fn nodal_loads(map: &PointMap, f: &[f64; 3]) -> [(usize, NodeVec); 2] {
 impl TrainOnRails {
     /// Set up `train` on `rails` of `model` (vehicles in rolling equilibrium on rigid
     /// rails, not yet on the bridge: see [`TrainOnRails::rest`]). `start` is the state the
-    /// rails were laid on; the run lasts `duration` s from the front at `front0`.
-    #[allow(clippy::too_many_arguments)] // the setting of a passage, each needed once
+    /// rails were laid on (extended to every node of `model`); the run lasts `duration` s
+    /// from the front at `front0`.
     pub fn new(
         model: &Model,
-        asm: &Assembler,
         rails: &Rails,
         train: &Train,
         opts: &PassageOptions,
@@ -273,9 +249,13 @@ impl TrainOnRails {
             BeamLine::new(model, &rails.paths[0], "passage: left rail")?,
             BeamLine::new(model, &rails.paths[1], "passage: right rail")?,
         ];
+        let mut slave = vec![false; model.nodes.len()];
+        for &(_, s) in &model.rigid {
+            slave[s] = true;
+        }
         for (side, p) in ["left", "right"].iter().zip(&rails.paths) {
             for &n in p {
-                if !matches!(asm.dofs.nodes[n], NodeDofs::Own(_)) {
+                if slave[n] {
                     return Err(Error::input(format!(
                         "passage: {side} rail node {n} is tied to another node by a rigid link; rail nodes need their own DOFs"
                     )));
@@ -319,15 +299,7 @@ impl TrainOnRails {
         }
         let p0 = train.weight() / nw as f64;
         let laid = (0..model.nodes.len())
-            .map(|n| {
-                let u = start.u.get(n).copied().unwrap_or([0.0; 3]);
-                let r = if n < start.u.len() {
-                    start.rotation_vector(n)
-                } else {
-                    [0.0; 3]
-                };
-                [u[0], u[1], u[2], r[0], r[1], r[2]]
-            })
+            .map(|n| node_disp(start, n))
             .collect();
         Ok(TrainOnRails {
             lines,
@@ -355,7 +327,6 @@ impl TrainOnRails {
             coupling: 0,
             coupling_max: 0,
             worst: (0, 0.0, 0.0),
-            steps: 0,
         })
     }
 
@@ -386,7 +357,7 @@ impl TrainOnRails {
             if let Some(map) = &self.maps[k] {
                 let laid = &self.laid;
                 let d = map.interpolate(|n| {
-                    let (now, l) = (node_disp(ts, n), laid[n]);
+                    let (now, l) = (node_disp(&ts.state, n), laid[n]);
                     std::array::from_fn(|i| now[i] - l[i])
                 });
                 rs.y = d[1];
@@ -394,7 +365,9 @@ impl TrainOnRails {
                 if let Some(asm) = asm {
                     // the rate the moving contact sees: material velocity plus the speed
                     // times the slope (dy/dx = θz, dz/dx = −θy)
-                    let vel = map.interpolate(|n| node_vel(asm, ts, n));
+                    let vel = map.interpolate(|n| {
+                        std::array::from_fn(|d| asm.node_component(&ts.state, &ts.vel, n, d))
+                    });
                     rs.vy = vel[1] + v * d[5];
                     rs.vz = vel[2] - v * d[4];
                 }
@@ -421,7 +394,7 @@ impl TrainOnRails {
     fn contact_loads(&self, out: &mut [[f64; 3]]) {
         for (i, d) in self.train.vehicles.iter().enumerate() {
             for (j, c) in d.contacts.iter().enumerate() {
-                let f = wheel_force(c);
+                let f = c.force();
                 out[NWHEELS * i + j] = [-f[0], -f[1], -f[2]];
             }
         }
@@ -469,10 +442,9 @@ impl TrainOnRails {
             step: 0,
         };
         let mut f = vec![[0.0; 3]; self.wheels()];
+        self.contact_loads(&mut f);
         for it in 1..=30 {
-            let mut l = std::mem::take(&mut self.load);
-            self.contact_loads(&mut l);
-            self.load = l;
+            self.load.copy_from_slice(&f);
             let fx = solver.load_mut();
             fx.copy_from_slice(&base);
             self.add_loads(fx);
@@ -522,11 +494,11 @@ impl Interaction for TrainOnRails {
     fn predict(&mut self, t1: f64, fext: &mut [NodeVec]) -> Result<()> {
         self.place(t1);
         self.iter = 0;
-        // linear extrapolation from the last two steps (constant on the first)
-        let w = if self.steps > 0 { 1.0 } else { 0.0 };
+        // linear extrapolation from the last two steps (constant on the first: the static
+        // start leaves both equal)
         for ((l, c), b) in self.load.iter_mut().zip(&self.committed).zip(&self.before) {
             for d in 0..3 {
-                l[d] = c[d] + w * (c[d] - b[d]);
+                l[d] = 2.0 * c[d] - b[d];
             }
         }
         self.iqn.next_step();
@@ -548,7 +520,6 @@ impl Interaction for TrainOnRails {
         }
         self.rails_prev.copy_from_slice(&self.rails);
         self.rail_states(Some(asm), ts, t1)?;
-        self.train.revert();
         self.train.trial(&self.rails, t1)?;
         self.coupling += 1;
         let first = self.iter == 2;
@@ -557,7 +528,7 @@ impl Interaction for TrainOnRails {
         for (i, d) in self.train.vehicles.iter().enumerate() {
             for (j, c) in d.contacts.iter().enumerate() {
                 let k = NWHEELS * i + j;
-                let f = wheel_force(c);
+                let f = c.force();
                 let (rs, rp) = (&self.rails[k], &self.rails_prev[k]);
                 let dr = (rs.y - rp.y).abs().max((rs.z - rp.z).abs());
                 let mut df = 0.0f64;
@@ -597,7 +568,6 @@ impl Interaction for TrainOnRails {
         self.before.copy_from_slice(&self.committed);
         self.committed.copy_from_slice(&self.load);
         self.coupling_max = self.coupling_max.max(self.iter.saturating_sub(1));
-        self.steps += 1;
     }
 
     fn revert(&mut self) {
@@ -663,11 +633,9 @@ pub fn passage(
     let mut tropts = opts.transient.clone();
     tropts.duration = duration.max(tropts.dt);
     tropts.moving = None;
-    let asm = Assembler::new(model)?;
     let mut state = start.clone();
     state.extend_to(model);
-    let mut coupling =
-        TrainOnRails::new(model, &asm, rails, train, opts, &state, front0, duration)?;
+    let mut coupling = TrainOnRails::new(model, rails, train, opts, &state, front0, duration)?;
     let start_iterations = coupling.rest(model, &mut state)?;
     let extra = coupling.start_loads(model.nodes.len());
     let (mut nm, mut ts) = Newmark::with_load(model, &state, &tropts, Some(&extra))?;

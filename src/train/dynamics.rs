@@ -547,6 +547,16 @@ impl TrainDynamics {
                 self.wheels()
             )));
         }
+        self.each_vehicle(rails, |d, r| d.trial(r, time))
+    }
+
+    /// Apply `f` to every vehicle with the rail states under its wheels (`rails`: one per
+    /// wheel, train order), naming the vehicle in an error.
+    fn each_vehicle(
+        &mut self,
+        rails: &[RailState],
+        mut f: impl FnMut(&mut VehicleDynamics, &[RailState; NWHEELS]) -> Result<()>,
+    ) -> Result<()> {
         for (i, (d, r)) in self
             .vehicles
             .iter_mut()
@@ -554,8 +564,7 @@ impl TrainDynamics {
             .enumerate()
         {
             let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
-            d.trial(r, time)
-                .map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
+            f(d, r).map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
         }
         Ok(())
     }
@@ -563,17 +572,7 @@ impl TrainDynamics {
     /// Put every vehicle at rest in static equilibrium on the rail states under its wheels
     /// (`rails`: one per wheel, train order).
     pub fn rest_on(&mut self, rails: &[RailState]) -> Result<()> {
-        for (i, (d, r)) in self
-            .vehicles
-            .iter_mut()
-            .zip(rails.chunks_exact(NWHEELS))
-            .enumerate()
-        {
-            let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
-            d.rest_on(r)
-                .map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
-        }
-        Ok(())
+        self.each_vehicle(rails, |d, r| d.rest_on(r))
     }
 
     /// Accept the trial step of every vehicle.
