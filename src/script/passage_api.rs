@@ -5,16 +5,14 @@ use super::model_api::{ModelRef, Session};
 use super::opts::{index, indices, to_array, Opts};
 use super::railway::{contact_models, history, irregularity_opt, peak_of, sperling_of, RunResults};
 use super::track_api::TrackRef;
-use super::transient_api::{damping, HistoryRef, RUNS};
+use super::transient_api::{damping, integrator, record_spec, HistoryRef};
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
-use crate::output;
-use crate::results::{dof_index, Quantity, RecordSpec};
+use crate::results::{dof_index, Quantity};
 use crate::solve::coupled::{passage, Passage, PassageOptions, Rails};
-use crate::solve::newmark::{NewtonMode, TransientOptions};
+use crate::solve::newmark::TransientOptions;
 use crate::train::Train;
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};
-use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 /// The script handle of a passage's results.
@@ -89,50 +87,26 @@ fn rails_of(o: &Opts, model: &crate::model::Model) -> Result<Rails> {
 
 fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRef> {
     let o = Opts::new(map, "passage", KEYS)?;
-    let d = TransientOptions::default();
     let dt = o.num_or("dt", 0.001)?;
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(Error::input(format!(
             "passage: 'dt' must be > 0 (s), got {dt}"
         )));
     }
-    let alpha = o.num_or("alpha", 0.0)?;
-    let mut transient = TransientOptions {
+    let base = TransientOptions {
         dt,
         duration: dt,
         damping: damping(&o)?,
-        tol_force: o.num_or("tol_force", d.tol_force)?,
-        tol_disp: o.num_or("tol_disp", d.tol_disp)?,
-        max_iter: o.int_or("max_iter", 40)?,
         max_cuts: 0,
-        newton: match o.str_opt("newton")?.as_deref() {
-            None | Some("modified") => d.newton,
-            Some("full") => NewtonMode::Full,
-            Some(other) => {
-                return Err(Error::input(format!(
-                    "passage: 'newton' must be \"modified\" or \"full\", got \"{other}\""
-                )))
-            }
-        },
-        ..d
+        ..TransientOptions::default()
     };
-    if alpha != 0.0 {
-        if o.has("beta") || o.has("gamma") {
-            return Err(Error::input(
-                "passage: give 'alpha' (HHT, which sets beta and gamma) or 'beta' and 'gamma', not both",
-            ));
-        }
-        transient = transient.with_hht(alpha);
-    } else {
-        transient.beta = o.num_or("beta", d.beta)?;
-        transient.gamma = o.num_or("gamma", d.gamma)?;
-    }
-    let speed = o.nonneg_or("speed", f64::NAN)?;
-    if speed.is_nan() {
+    let transient = integrator(&o, "passage", base, 40)?;
+    if !o.has("speed") {
         return Err(Error::input(
             "passage: missing key 'speed' (m/s; 0 for a standing train)",
         ));
     }
+    let speed = o.nonneg_or("speed", 0.0)?;
     let record_dt = o.num_or("record_dt", dt)?;
     if !(record_dt > 0.0 && record_dt.is_finite()) {
         return Err(Error::input(format!(
@@ -154,25 +128,7 @@ fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRe
         tol_rail: o.num_or("tol_rail", 1e-8)?,
         record_every: ((record_dt / dt).round() as usize).max(1),
     };
-    let (nodes, cables) = match o.map_opt("record")? {
-        Some(r) => {
-            let ro = Opts::new(&r, "passage: record", &["nodes", "cables"])?;
-            (
-                ro.indices_opt("nodes")?.unwrap_or_default(),
-                ro.indices_opt("cables")?.unwrap_or_default(),
-            )
-        }
-        None => (Vec::new(), Vec::new()),
-    };
-    let file = match o.str_opt("file")? {
-        Some(f) => f,
-        None => format!("passage_{}.csv", RUNS.fetch_add(1, Ordering::SeqCst) + 1),
-    };
-    let spec = RecordSpec {
-        nodes,
-        cables,
-        file: output::resolve(&env.out_dir, &file)?,
-    };
+    let spec = record_spec(&o, "passage", "passage", env)?;
     let mut s = m.write();
     let Session { model, state } = &mut *s;
     state.extend_to(model);

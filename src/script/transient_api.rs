@@ -23,7 +23,7 @@ pub struct HistoryRef(pub Arc<History>);
 
 /// Runs made so far in this process: default history files are numbered so that two runs
 /// of one script never share a file.
-pub(super) static RUNS: AtomicUsize = AtomicUsize::new(0);
+static RUNS: AtomicUsize = AtomicUsize::new(0);
 
 const TRANSIENT_KEYS: &[&str] = &[
     "dt",
@@ -158,47 +158,53 @@ fn initial(o: &Opts) -> Result<Initial> {
     })
 }
 
-fn options(map: &Map, env: &ScriptEnv) -> Result<(TransientOptions, RecordSpec)> {
-    let o = Opts::new(map, "transient", TRANSIENT_KEYS)?;
+/// The integrator options shared by `m.transient` and `m.passage` (`ctx` names the
+/// caller): alpha (HHT, which sets beta and gamma) or beta and gamma, newton, tol_force,
+/// tol_disp, max_iter (default `max_iter`), onto `base`.
+pub(super) fn integrator(
+    o: &Opts,
+    ctx: &str,
+    base: TransientOptions,
+    max_iter: usize,
+) -> Result<TransientOptions> {
     let d = TransientOptions::default();
-    let alpha = o.num_or("alpha", 0.0)?;
     let mut opts = TransientOptions {
-        dt: o.req_num("dt")?,
-        duration: o.req_num("duration")?,
-        damping: damping(&o)?,
-        moving: moving(&o)?,
-        loads: time_loads(&o)?,
-        initial: initial(&o)?,
         tol_force: o.num_or("tol_force", d.tol_force)?,
         tol_disp: o.num_or("tol_disp", d.tol_disp)?,
-        max_iter: o.int_or("max_iter", d.max_iter)?,
-        max_cuts: o.int_or("max_cuts", d.max_cuts)?,
+        max_iter: o.int_or("max_iter", max_iter)?,
         newton: match o.str_opt("newton")?.as_deref() {
             None | Some("modified") => d.newton,
             Some("full") => NewtonMode::Full,
             Some(other) => {
                 return Err(Error::input(format!(
-                    "transient: 'newton' must be \"modified\" or \"full\", got \"{other}\""
+                    "{ctx}: 'newton' must be \"modified\" or \"full\", got \"{other}\""
                 )))
             }
         },
-        progress: true,
-        ..d
+        ..base
     };
+    let alpha = o.num_or("alpha", 0.0)?;
     if alpha != 0.0 {
         if o.has("beta") || o.has("gamma") {
-            return Err(Error::input(
-                "transient: give 'alpha' (HHT, which sets beta and gamma) or 'beta' and 'gamma', not both",
-            ));
+            return Err(Error::input(format!(
+                "{ctx}: give 'alpha' (HHT, which sets beta and gamma) or 'beta' and 'gamma', not both"
+            )));
         }
         opts = opts.with_hht(alpha);
     } else {
         opts.beta = o.num_or("beta", d.beta)?;
         opts.gamma = o.num_or("gamma", d.gamma)?;
     }
+    Ok(opts)
+}
+
+/// What to record (`record: #{ nodes, cables }`) and where (`file`, default `{stem}_N.csv`
+/// numbered per process) in the output folder.
+pub(super) fn record_spec(o: &Opts, ctx: &str, stem: &str, env: &ScriptEnv) -> Result<RecordSpec> {
     let (nodes, cables) = match o.map_opt("record")? {
         Some(r) => {
-            let ro = Opts::new(&r, "transient: record", &["nodes", "cables"])?;
+            let rctx = format!("{ctx}: record");
+            let ro = Opts::new(&r, &rctx, &["nodes", "cables"])?;
             (
                 ro.indices_opt("nodes")?.unwrap_or_default(),
                 ro.indices_opt("cables")?.unwrap_or_default(),
@@ -208,17 +214,31 @@ fn options(map: &Map, env: &ScriptEnv) -> Result<(TransientOptions, RecordSpec)>
     };
     let file = match o.str_opt("file")? {
         Some(f) => f,
-        None => format!("transient_{}.csv", RUNS.fetch_add(1, Ordering::SeqCst) + 1),
+        None => format!("{stem}_{}.csv", RUNS.fetch_add(1, Ordering::SeqCst) + 1),
     };
-    let file = output::resolve(&env.out_dir, &file)?;
-    Ok((
-        opts,
-        RecordSpec {
-            nodes,
-            cables,
-            file,
-        },
-    ))
+    Ok(RecordSpec {
+        nodes,
+        cables,
+        file: output::resolve(&env.out_dir, &file)?,
+    })
+}
+
+fn options(map: &Map, env: &ScriptEnv) -> Result<(TransientOptions, RecordSpec)> {
+    let o = Opts::new(map, "transient", TRANSIENT_KEYS)?;
+    let d = TransientOptions::default();
+    let base = TransientOptions {
+        dt: o.req_num("dt")?,
+        duration: o.req_num("duration")?,
+        damping: damping(&o)?,
+        moving: moving(&o)?,
+        loads: time_loads(&o)?,
+        initial: initial(&o)?,
+        max_cuts: o.int_or("max_cuts", d.max_cuts)?,
+        progress: true,
+        ..d
+    };
+    let opts = integrator(&o, "transient", base, d.max_iter)?;
+    Ok((opts, record_spec(&o, "transient", "transient", env)?))
 }
 
 fn run(m: &ModelRef, map: &Map, env: &ScriptEnv) -> Result<HistoryRef> {
