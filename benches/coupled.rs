@@ -34,10 +34,13 @@
 //! cargo bench --bench coupled -- 20 trace        # print the coupling iterations of the last steps
 //! ```
 
+mod common;
+
 use stayrail::contact::profile::{RailProfile, WheelProfile};
 use stayrail::contact::{ContactModel, ContactParams};
-use stayrail::model::cable::StaySpec;
-use stayrail::model::{Material, Model, Section};
+use stayrail::model::Model;
+use stayrail::script::railway::Vehicle;
+use stayrail::script::{create_engine, ScriptEnv};
 use stayrail::solve::assembly::{Assembler, NodeVec};
 use stayrail::solve::beamline::BeamLine;
 use stayrail::solve::coupled::{PassageOptions, Rails, TrainOnRails};
@@ -66,125 +69,14 @@ const LEAD_IN: f64 = 5.0;
 /// the deck into equal 0.6 m pieces.
 const MAIN_SPAN: f64 = 402.0;
 
-/// The bridge of `benches/transient.rs`: spans 180 + 400 + 180 m, a spine deck beam at
-/// z = 0, two towers from z = −40 m to 120 m, 16 stays on each side of each tower (single
-/// plane), each stay with `segments` MECS segments. Deck elements of `dx` m, tower
-/// elements of `dz` m. Returns the model and the deck line.
-fn bridge(dx: f64, dz: f64, segments: usize) -> (Model, Vec<usize>) {
-    let mut m = Model::new();
-    let steel = m
-        .add_material(Material {
-            e: 2.06e11,
-            nu: 0.3,
-            rho: 7850.0,
-        })
-        .unwrap();
-    let concrete = m
-        .add_material(Material {
-            e: 3.45e10,
-            nu: 0.2,
-            rho: 2500.0,
-        })
-        .unwrap();
-    let deck_sec = m
-        .add_section(Section {
-            a: 1.2,
-            iy: 2.5,
-            iz: 60.0,
-            j: 5.0,
-            ip: 62.5,
-            extra_mass: 15000.0,
-        })
-        .unwrap();
-    let tower_sec = m
-        .add_section(Section {
-            a: 30.0,
-            iy: 150.0,
-            iz: 150.0,
-            j: 200.0,
-            ip: 300.0,
-            extra_mass: 0.0,
-        })
-        .unwrap();
-    let length = 360.0 + MAIN_SPAN;
-    let nd = (length / dx).round() as usize;
-    let deck: Vec<usize> = (0..=nd)
-        .map(|i| m.add_node([dx * i as f64, 0.0, 0.0]).unwrap())
-        .collect();
-    for w in deck.windows(2) {
-        m.add_beam(w[0], w[1], steel, deck_sec, None).unwrap();
-    }
-    m.fix(deck[0], "x y z rx").unwrap();
-    m.fix(deck[nd], "y z rx").unwrap();
-    let at = |x: f64| deck[(x / dx).round() as usize];
-    for xt in [180.0, 180.0 + MAIN_SPAN] {
-        let nz = (160.0 / dz).round() as usize;
-        let mut tower = Vec::with_capacity(nz + 1);
-        for k in 0..=nz {
-            let z = -40.0 + dz * k as f64;
-            if z.abs() < 1e-9 {
-                tower.push(at(xt));
-            } else {
-                tower.push(m.add_node([xt, 0.0, z]).unwrap());
-            }
-        }
-        m.fix(tower[0], "all").unwrap();
-        for w in tower.windows(2) {
-            m.add_beam(w[0], w[1], concrete, tower_sec, None).unwrap();
-        }
-        for k in 0..16 {
-            let top = tower[((100.0 + 4.0 * k as f64) / dz).round() as usize];
-            for side in [-1.0, 1.0] {
-                let d = 20.0 + 10.0 * k as f64;
-                m.add_stay(
-                    top,
-                    at(xt + side * d),
-                    StaySpec {
-                        e: 1.95e11,
-                        area: 0.008,
-                        rho: 8000.0,
-                        tension: 4.0e6,
-                        segments,
-                        slack: false,
-                    },
-                )
-                .unwrap();
-            }
-        }
-    }
-    m.set_gravity(9.81).unwrap();
-    (m, deck)
-}
-
-/// The C80 proxy of `stdlib/vehicles.rhai` (25 t axles, 12 m over couplers).
+/// The C80 proxy of `stdlib/vehicles.rhai` (25 t axles, 12 m over couplers), read from the
+/// preset itself.
 fn c80() -> VehicleParams {
-    VehicleParams {
-        mc: 90000.0,
-        jcx: 114800.0,
-        jcy: 1381000.0,
-        jcz: 1407500.0,
-        mt: 2.0 * 460.0 + 596.0,
-        jtx: 2.0 * 460.0 * 0.978 * 0.978,
-        jty: 2.0 * 192.0,
-        jtz: 2.0 * 175.0 + 244.0 + 2.0 * 460.0 * 0.978 * 0.978,
-        mw: 1145.0,
-        jwx: 700.0,
-        jwz: 700.0,
-        kp: [3.6e6, 3.6e6, 17.0e6],
-        cp: [0.0, 0.0, 3000.0],
-        ks: [6.5e6, 6.5e6, 5.9e6 + 0.769e6],
-        cs: [0.0, 0.0, 3000.0],
-        lc: 4.6,
-        lt: 0.915,
-        dw: 0.978,
-        ds: 0.978,
-        hcb: 1.415,
-        hbt: -0.081,
-        htw: 0.14,
-        r0: 0.42,
-        b0: 0.7465,
-        length: 12.0,
-    }
+    let (engine, _) = create_engine(ScriptEnv::new(std::env::temp_dir(), None));
+    engine
+        .eval::<Vehicle>(r#"import "vehicles" as lib; lib::c80()"#)
+        .expect("the stdlib C80 preset")
+        .params
 }
 
 /// Wraps the train's interaction and times each of its calls.
@@ -493,7 +385,7 @@ fn main() {
     let contacts = vec![contact; VEHICLES];
 
     let t = Instant::now();
-    let (mut model, deck) = bridge(3.0, 2.0, 10);
+    let (mut model, deck) = common::cable_stayed(3.0, 2.0, 10, MAIN_SPAN);
     // The train starts on the approach (its first axle at the start of the bridge), and
     // every wheel must stay on the track's rails: an approach longer than the train.
     let track = lay_track(
