@@ -416,7 +416,7 @@ fn main() {
         contacts: &contacts,
         selfweight: &selfweight,
         front0,
-        tol: (arg("tol_wheel", 1e-4), arg("tol_rail", 1e-8)),
+        tol: (arg("tol_wheel", 1e-4), arg("tol_rail", 1e-7)),
         trace: flag("trace"),
     };
     let dofs = Assembler::new(&model).unwrap().neq();

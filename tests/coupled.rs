@@ -187,6 +187,56 @@ fn halving_the_step_changes_the_peaks_by_less_than_one_percent() {
     assert!((p1 / p2 - 1.0).abs() < 0.01);
 }
 
+/// Requirement: the default coupling tolerances (tol_wheel 1e-4, tol_rail 1e-7 m) give the
+/// converged answer: against tolerances a hundred times tighter, on an irregular track
+/// (German low-interference spectrum), the peak deck acceleration, midspan deflection and
+/// wheel force differ by less than 0.1 %.
+#[test]
+fn default_coupling_tolerances_give_the_converged_answer() {
+    let r = eval(
+        r#"
+        let tr = train([lib::hs_car()]);
+        let irr = irregularity(#{ spectrum: "german_low", seed: 3, length: 200.0 });
+        let out = #{};
+        for tight in [false, true] {
+            let b = bridge();
+            let mid = b.d[15];
+            let o = #{ track: b.t, speed: kmh(200), irregularity: irr, lead_in: 5.0,
+                       record: #{ nodes: [mid] }, record_dt: 0.001,
+                       damping: #{ zeta: 0.02, f1: 3.0, f2: 30.0 } };
+            if tight { o.tol_wheel = 1e-6; o.tol_rail = 1e-9; }
+            let p = b.m.passage(tr, o);
+            let acc = 0.0;
+            for a in p.acc(mid, "uz") { acc = max(acc, a.abs()); }
+            let pk = 0.0;
+            for w in 0..8 { for x in p.history("P", w) { pk = max(pk, x); } }
+            let key = if tight { "tight" } else { "default" };
+            out[`acc_${key}`] = acc;
+            out[`u_${key}`] = p.peak(mid, "uz").abs();
+            out[`p_${key}`] = pk;
+            out[`it_${key}`] = p.stats().coupling_iterations.to_float() / p.stats().steps;
+        }
+        out
+        "#,
+    );
+    for what in ["acc", "u", "p"] {
+        let (d, t) = (
+            num(&r, &format!("{what}_default")),
+            num(&r, &format!("{what}_tight")),
+        );
+        eprintln!(
+            "{what}: default {d:.6e}, tight {t:.6e} ({:.4} %)",
+            100.0 * (d / t - 1.0)
+        );
+        assert!(t > 0.0 && (d / t - 1.0).abs() < 1e-3, "{what}: {d} vs {t}");
+    }
+    eprintln!(
+        "coupling iterations per step: default {:.2}, tight {:.2}",
+        num(&r, "it_default"),
+        num(&r, "it_tight")
+    );
+}
+
 /// Requirement: a step that will not converge stops the passage with the time, the bridge
 /// residual and the worst wheel with its force change; wrong options are named.
 #[test]

@@ -5,8 +5,10 @@
 //! # The iteration
 //!
 //! The iteration rides on the bridge's Newton iterations (an [`Interaction`] of
-//! [`Newmark`]), so a coupling iteration costs one bridge residual, one solve with the kept
-//! factorisation and one trial step of every vehicle:
+//! [`Newmark`]), so a coupling iteration costs one solve with the kept factorisation and one
+//! trial step of every vehicle; the bridge's full residual is evaluated only at its first
+//! two iterates and once the loads have settled (in between, the residual is the load
+//! change itself: see `Newmark::step_coupled`):
 //!
 //! 1. *Predict.* Each wheel's contact point is placed on its rail at the end of the step;
 //!    the forces on the rails are extrapolated linearly from the last two steps and put on
@@ -23,7 +25,8 @@
 //!    (`F ← F̃`) diverges, and neighbouring wheels (0.9 m apart across a coupler) interact
 //!    through the rail, which a relaxation factor per wheel (Aitken) handled poorly: on the
 //!    quickstart bridge with eleven vehicles it took 12.6 iterations per step against 4.4
-//!    with IQN-ILS.
+//!    with IQN-ILS. The contact is unilateral: an update that would have a wheel pull its
+//!    rail up is cut back to no load at that wheel.
 //! 5. Back to 2 until the bridge has converged and, for every wheel, the force change
 //!    `|F̃ − F|` is at most `tol_wheel` × the mean static wheel load and the rail motion
 //!    under it changed by at most `tol_rail` since the last iteration.
@@ -551,6 +554,12 @@ impl Interaction for TrainOnRails {
         }
         self.iqn.update(&mut self.x, &self.xt, OMEGA0);
         for k in 0..self.load.len() {
+            // The contact is unilateral: a wheel can press on its rail, never pull it. An
+            // update that would pull (a wheel lifting off while the quasi-Newton model
+            // still has it in contact) is cut back to no contact at all.
+            if self.x[3 * k + 2] > 0.0 {
+                self.x[3 * k..3 * k + 3].fill(0.0);
+            }
             let mut dl = [0.0; 3];
             for (d, x) in dl.iter_mut().enumerate() {
                 *x = self.x[3 * k + d] - self.load[k][d];

@@ -6,7 +6,7 @@
 //! model of the inverse Jacobian; the next iterate is `x̃ + W c` with `c = argmin ‖V c + r‖`.
 //! Columns of the last few time steps are kept, so a step starts with the Jacobian learned
 //! before (the wheels move a few centimetres per step). Columns that are nearly dependent on
-//! newer ones are skipped (modified Gram–Schmidt with a drop tolerance); a correction ten times
+//! newer ones are skipped (modified Gram–Schmidt with a drop tolerance); a correction more than twice
 //! the residual drops every column and falls back to relaxation. Allocation-free
 //! once the column pool has filled.
 
@@ -31,8 +31,12 @@ pub struct Iqn {
     rhs_full: Vec<f64>,
 }
 
-/// Largest accepted ratio of the quasi-Newton correction to the residual.
-const MAX_GAIN: f64 = 10.0;
+/// Largest accepted ratio of the quasi-Newton correction to the residual. Near the
+/// fixed point of a stiff contact the correction is about the residual's size; a much larger
+/// one comes from columns learnt in another contact state (a wheel lifting off, a flange
+/// striking), which extrapolate wildly: ten times let such an update throw a 60 kN wheel
+/// load to 1 MN and the step never recovered, twice keeps it in check.
+const MAX_GAIN: f64 = 2.0;
 
 impl Iqn {
     /// For vectors of length `n`, keeping at most `max_cols` columns from the current and

@@ -430,6 +430,9 @@ pub struct Newmark<'m> {
     g: Vec<f64>,
     r: Vec<f64>,
     work: Vec<f64>,
+    /// Two right-hand sides (column-major) for a correction split into the Newton part
+    /// and the interaction's load change.
+    work2: Vec<f64>,
     delta: Vec<f64>,
     vel0: Vec<f64>,
     acc0: Vec<f64>,
@@ -504,6 +507,7 @@ impl<'m> Newmark<'m> {
             g: vec![0.0; neq],
             r: vec![0.0; neq],
             work: vec![0.0; neq],
+            work2: vec![0.0; 2 * neq],
             delta: vec![0.0; neq],
             vel0: vec![0.0; neq],
             acc0: vec![0.0; neq],
@@ -799,13 +803,25 @@ impl<'m> Newmark<'m> {
         let mut first = f64::NAN;
         let mut prev = f64::INFINITY;
         let mut k = 0;
+        // While an interaction is still moving its loads, the last correction solved the
+        // full residual plus the load change, so that to first order the residual at the
+        // new iterate is the next load change alone: the full residual (every element's
+        // resisting force) is evaluated only at the first two iterates, where the bridge
+        // makes its own Newton corrections, and once the interaction has settled, to decide.
+        let mut linear = false;
         loop {
             crate::interrupt::check().map_err(StepFailure::Fatal)?;
-            let (rn, scale) = self.residual(ts, h, false);
-            let rel = rn / scale;
-            if !rel.is_finite() {
-                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+            let mut known = None;
+            if linear {
+                self.kinematics(h, &mut ts.vel, &mut ts.acc);
+                self.r.fill(0.0);
+            } else {
+                known = Some(self.residual(ts, h, false));
             }
+            // With load changes on top of a full residual, the correction is solved for
+            // both and for the residual alone (one solve with two right-hand sides): the
+            // convergence test on the correction is the Newton one, not the load change's.
+            let mut split = false;
             let settled = match inter.as_deref_mut() {
                 None => true,
                 Some(i) => {
@@ -813,57 +829,98 @@ impl<'m> Newmark<'m> {
                     let done = i
                         .update(&self.asm, ts, t1, &mut self.changes)
                         .map_err(StepFailure::Fatal)?;
+                    if known.is_some() && !self.changes.is_empty() {
+                        let n = self.r.len();
+                        self.work2[n..].copy_from_slice(&self.r);
+                        split = true;
+                    }
                     self.apply_changes();
                     done
                 }
             };
-            if rel <= tol_f && dx_ok && settled {
-                self.f_ref = scale;
-                return Ok(());
+            if linear && settled {
+                // the interaction pushed no change: the residual is the bridge's own
+                known = Some(self.residual(ts, h, false));
+            }
+            if let Some((rn, scale)) = known {
+                let rel = rn / scale;
+                if !rel.is_finite() {
+                    return Err(StepFailure::Diverged(rel, self.worst_eq()));
+                }
+                if rel <= tol_f && dx_ok && settled {
+                    self.f_ref = scale;
+                    return Ok(());
+                }
+                if first.is_nan() {
+                    first = rel;
+                }
+                if rel > 1e8 * first.max(tol_f) {
+                    return Err(StepFailure::Diverged(rel, self.worst_eq()));
+                }
             }
             if k == max_iter {
-                return Err(StepFailure::Diverged(rel, self.worst_eq()));
-            }
-            if first.is_nan() {
-                first = rel;
-            }
-            if rel > 1e8 * first.max(tol_f) {
-                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+                let (rn, scale) = match known {
+                    Some(k) => k,
+                    None => self.residual(ts, h, false),
+                };
+                return Err(StepFailure::Diverged(rn / scale, self.worst_eq()));
             }
             // While an interaction is still moving its loads, a slow fall of the residual
             // is the interaction's, which a new tangent would not help.
             let stale = match newton {
                 NewtonMode::Full => true,
                 NewtonMode::Modified { ratio } => {
-                    self.factor_h != h || (settled && k > 0 && rel > tol_f && rel > ratio * prev)
+                    self.factor_h != h
+                        || known.is_some_and(|(rn, scale)| {
+                            let rel = rn / scale;
+                            settled && k > 0 && rel > tol_f && rel > ratio * prev
+                        })
                 }
             };
             if stale {
                 self.forces_with(&ts.state, true);
                 self.refactor(h)?;
             }
-            prev = rel;
-            self.work.copy_from_slice(&self.r);
-            self.factor.solve_in_place(&mut self.work);
+            if let Some((rn, scale)) = known {
+                prev = rn / scale;
+            }
+            let n = self.r.len();
+            if split {
+                self.work2[..n].copy_from_slice(&self.r);
+                self.factor.solve_many_in_place(&mut self.work2, 2);
+                self.work.copy_from_slice(&self.work2[..n]);
+            } else {
+                self.work.copy_from_slice(&self.r);
+                self.factor.solve_in_place(&mut self.work);
+            }
             self.stats.iterations += 1;
+            let newton_part = if split {
+                &self.work2[n..]
+            } else {
+                &self.work[..]
+            };
             let (mut du, mut dth) = (0.0f64, 0.0f64);
             for (q, &(_, d)) in self.asm.dofs.eq_dof.iter().enumerate() {
-                let x = self.work[q].abs();
+                let x = newton_part[q].abs();
                 if d < 3 {
                     du = du.max(x);
                 } else {
                     dth = dth.max(x);
                 }
             }
-            if !(du.is_finite() && dth.is_finite()) {
+            if !(du.is_finite() && dth.is_finite()) || self.work.iter().any(|x| !x.is_finite()) {
                 return Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()));
             }
             self.asm.update(&mut ts.state, &self.work);
             for (d, x) in self.delta.iter_mut().zip(&self.work) {
                 *d += x;
             }
-            dx_ok = du <= tol_d * self.l_ref && dth <= tol_d;
+            // a correction for a load change alone leaves the Newton test as it was
+            if !linear {
+                dx_ok = du <= tol_d * self.l_ref && dth <= tol_d;
+            }
             k += 1;
+            linear = k >= 2 && !settled;
         }
     }
 
@@ -953,6 +1010,14 @@ impl Newmark<'_> {
     /// Advance one time step `dt` iterating with `inter` (no sub-stepping: the interaction
     /// steps with `dt`). A step that does not converge is reverted, with the interaction,
     /// and reported with the time, the residual, the worst DOF and the interaction's state.
+    ///
+    /// Between the bridge's own Newton corrections (its first two iterates) and the check
+    /// once the interaction has settled, each iteration solves for the interaction's load
+    /// change alone, without evaluating the resisting forces: the kept factorisation is
+    /// the bridge's tangent, so the residual left after a correction is the next load
+    /// change to first order, and the final full residual catches the rest. The convergence
+    /// test on the correction uses its Newton part (the correction for the residual
+    /// without the load change, from the same solve with a second right-hand side).
     pub fn step_coupled(
         &mut self,
         ts: &mut TransientState,

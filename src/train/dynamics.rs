@@ -12,6 +12,7 @@ use super::vehicle::{body_dof, wheelset_dof, VehicleParams, NDOF, NWS};
 use crate::contact::{ContactModel, RailState, WheelContact};
 use crate::{Error, Result};
 use nalgebra::{SMatrix, SVector};
+use rayon::prelude::*;
 use std::sync::Arc;
 
 type Mat = SMatrix<f64, NDOF, NDOF>;
@@ -63,6 +64,13 @@ pub struct VehicleDynamics {
     pub refactors: usize,
     /// How many steps had to be split into sub-steps.
     pub substeps: usize,
+    /// Sub-steps the trials of the current step use (1: the whole step). Once a trial has
+    /// had to split the step, the later trials of the same step (the coupling's
+    /// iterations) split it as finely from the start: a train whose response switched
+    /// between a whole step and sub-steps from one iteration to the next would answer the
+    /// same rail motion with forces that differ by the integration error, and the
+    /// coupling could not converge.
+    split: usize,
 }
 
 /// A Newton correction below this is converged (m or rad): 0.1 nm against contact
@@ -119,6 +127,7 @@ impl VehicleDynamics {
             iterations: 0,
             refactors: 0,
             substeps: 0,
+            split: 1,
         };
         d.equilibrate(rails)?;
         let (u, v) = (d.u, d.v);
@@ -296,17 +305,21 @@ impl VehicleDynamics {
     /// states `rails` (one per wheel) at that time. Leaves the contact forces in
     /// [`Self::contacts`]. `time` only names the step in errors. When Newton fails (a wheel
     /// lifting off and landing, a flange striking), the step is split into 2, 4, then 8
-    /// sub-steps with the rail states interpolated linearly from the committed ones.
+    /// sub-steps with the rail states interpolated linearly from the committed ones; the
+    /// later trials of the same step start from the split that worked.
     pub fn trial(&mut self, rails: &[RailState; NWHEELS], time: f64) -> Result<()> {
-        let first = self.step(rails, time);
-        if first.is_ok() {
-            self.trial_rails = *rails;
-            return first;
+        let mut result = Ok(());
+        if self.split == 1 {
+            result = self.step(rails, time);
+            if result.is_ok() {
+                self.trial_rails = *rails;
+                return result;
+            }
         }
         let dt = self.dt;
         let saved = (self.u, self.v, self.a, self.committed_contacts);
-        let mut result = first;
-        for n in [2usize, 4, 8] {
+        let from_split = self.split;
+        for n in [2usize, 4, 8].into_iter().filter(|&n| n >= from_split) {
             self.dt = dt / n as f64;
             let (u, v) = (self.u, self.v);
             let from = self.committed_rails;
@@ -338,7 +351,10 @@ impl VehicleDynamics {
             (self.u, self.v, self.a, self.committed_contacts) = saved;
             (self.ut, self.vt, self.at, self.contacts) = trial;
             if result.is_ok() {
-                self.substeps += 1;
+                if self.split == 1 {
+                    self.substeps += 1;
+                }
+                self.split = n;
                 break;
             }
         }
@@ -451,6 +467,7 @@ impl VehicleDynamics {
     pub fn commit(&mut self) {
         self.commit_inner();
         self.committed_rails = self.trial_rails;
+        self.split = 1;
     }
 
     fn commit_inner(&mut self) {
@@ -467,6 +484,7 @@ impl VehicleDynamics {
         self.at = self.a;
         self.contacts = self.committed_contacts;
         self.trial_rails = self.committed_rails;
+        self.split = 1;
     }
 }
 
@@ -551,22 +569,28 @@ impl TrainDynamics {
     }
 
     /// Apply `f` to every vehicle with the rail states under its wheels (`rails`: one per
-    /// wheel, train order), naming the vehicle in an error.
+    /// wheel, train order), naming the vehicle in an error (the first failing one). The
+    /// vehicles are independent given their rails, so they run in parallel.
     fn each_vehicle(
         &mut self,
         rails: &[RailState],
-        mut f: impl FnMut(&mut VehicleDynamics, &[RailState; NWHEELS]) -> Result<()>,
+        f: impl Fn(&mut VehicleDynamics, &[RailState; NWHEELS]) -> Result<()> + Sync,
     ) -> Result<()> {
-        for (i, (d, r)) in self
+        let failed = self
             .vehicles
-            .iter_mut()
-            .zip(rails.chunks_exact(NWHEELS))
+            .par_iter_mut()
+            .zip(rails.par_chunks_exact(NWHEELS))
             .enumerate()
-        {
-            let r: &[RailState; NWHEELS] = r.try_into().expect("chunks of one vehicle's wheels");
-            f(d, r).map_err(|e| Error::NoConvergence(format!("vehicle {i}: {e}")))?;
+            .filter_map(|(i, (d, r))| {
+                let r: &[RailState; NWHEELS] =
+                    r.try_into().expect("chunks of one vehicle's wheels");
+                f(d, r).err().map(|e| (i, e))
+            })
+            .min_by_key(|(i, _)| *i);
+        match failed {
+            Some((i, e)) => Err(Error::NoConvergence(format!("vehicle {i}: {e}"))),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Put every vehicle at rest in static equilibrium on the rail states under its wheels
