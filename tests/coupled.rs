@@ -188,7 +188,8 @@ fn halving_the_step_changes_the_peaks_by_less_than_one_percent() {
 }
 
 /// Requirement: the default coupling tolerances (tol_wheel 1e-4, tol_rail 1e-7 m) give the
-/// converged answer: against tolerances a hundred times tighter, on an irregular track
+/// converged answer: against tolerances ten (force) and a hundred (rail motion) times
+/// tighter (1e-5 × P is about the vehicles' own Newton floor), on an irregular track
 /// (German low-interference spectrum), the peak deck acceleration, midspan deflection and
 /// wheel force differ by less than 0.1 %.
 #[test]
@@ -204,7 +205,7 @@ fn default_coupling_tolerances_give_the_converged_answer() {
             let o = #{ track: b.t, speed: kmh(200), irregularity: irr, lead_in: 5.0,
                        record: #{ nodes: [mid] }, record_dt: 0.001,
                        damping: #{ zeta: 0.02, f1: 3.0, f2: 30.0 } };
-            if tight { o.tol_wheel = 1e-6; o.tol_rail = 1e-9; }
+            if tight { o.tol_wheel = 1e-5; o.tol_rail = 1e-9; }
             let p = b.m.passage(tr, o);
             let acc = 0.0;
             for a in p.acc(mid, "uz") { acc = max(acc, a.abs()); }
@@ -215,6 +216,7 @@ fn default_coupling_tolerances_give_the_converged_answer() {
             out[`u_${key}`] = p.peak(mid, "uz").abs();
             out[`p_${key}`] = pk;
             out[`it_${key}`] = p.stats().coupling_iterations.to_float() / p.stats().steps;
+            out[`stalled_${key}`] = p.stats().stalled_steps;
         }
         out
         "#,
@@ -235,6 +237,10 @@ fn default_coupling_tolerances_give_the_converged_answer() {
         num(&r, "it_default"),
         num(&r, "it_tight")
     );
+    // every step converged to its tolerances (none accepted stalled)
+    for key in ["stalled_default", "stalled_tight"] {
+        assert_eq!(r[key].as_int().unwrap(), 0, "{key}");
+    }
 }
 
 /// Requirement: a step that will not converge stops the passage with the time, the bridge

@@ -150,11 +150,13 @@ fn stats_map(p: &Passage) -> Map {
         ("start_iterations", s.start_iterations),
         ("vehicle_iterations", p.train.iterations),
         ("dofs", s.run.dofs),
+        ("stalled_steps", s.stalled.0),
     ] {
         out.insert(k.into(), Dynamic::from_int(v as i64));
     }
     out.insert("wall_time".into(), Dynamic::from_float(s.run.wall_time));
     out.insert("force_balance".into(), Dynamic::from_float(s.balance));
+    out.insert("stalled_force".into(), Dynamic::from_float(s.stalled.1));
     out
 }
 
@@ -284,8 +286,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "stats",
         doc(
-            "p.stats() -> #{ steps, iterations, factorizations, coupling_iterations, coupling_max, start_iterations, vehicle_iterations, dofs, wall_time, force_balance }",
-            "What a passage did: time steps, bridge Newton iterations, numeric factorisations, coupling iterations (train trial steps) in total and the most in one step, iterations of the static start, the vehicles' Newton iterations, equations, wall time (s), and the largest force-balance error of the train over the steps, |ΣP − Σm(g + a_z)| / weight.",
+            "p.stats() -> #{ steps, iterations, factorizations, coupling_iterations, coupling_max, start_iterations, vehicle_iterations, dofs, wall_time, force_balance, stalled_steps, stalled_force }",
+            "What a passage did: time steps, bridge Newton iterations, numeric factorisations, coupling iterations (train trial steps) in total and the most in one step, iterations of the static start, the vehicles' Newton iterations, equations, wall time (s), the largest force-balance error of the train over the steps, |ΣP − Σm(g + a_z)| / weight, and the steps accepted with the rails at rest while a wheel force kept switching (a contact patch appearing and vanishing between trials) with the largest wheel-force mismatch they left, N.",
             example!("let s = p.stats();\nprint(s.coupling_iterations / s.steps);"),
         ),
     )

@@ -437,6 +437,36 @@ impl Assembler {
         }
     }
 
+    /// `ya = A xa` and `yb = B xb` for two symmetric matrices of this pattern (upper
+    /// triangles) in one pass over the pattern: the mass and damping products of a
+    /// transient residual, which would otherwise read the pattern twice.
+    pub fn sym_mul_pair(
+        &self,
+        (a, xa, ya): (&[f64], &[f64], &mut [f64]),
+        (b, xb, yb): (&[f64], &[f64], &mut [f64]),
+    ) {
+        ya.fill(0.0);
+        yb.fill(0.0);
+        for j in 0..self.neq() {
+            let (xaj, xbj) = (xa[j], xb[j]);
+            let (mut acc_a, mut acc_b) = (0.0, 0.0);
+            let (s, e) = (self.col_ptr[j], self.col_ptr[j + 1]);
+            for ((&i, &va), &vb) in self.row_idx[s..e].iter().zip(&a[s..e]).zip(&b[s..e]) {
+                if i == j {
+                    acc_a += va * xaj;
+                    acc_b += vb * xbj;
+                } else {
+                    ya[i] += va * xaj;
+                    acc_a += va * xa[i];
+                    yb[i] += vb * xbj;
+                    acc_b += vb * xb[i];
+                }
+            }
+            ya[j] += acc_a;
+            yb[j] += acc_b;
+        }
+    }
+
     /// Transfer node-space forces of rigid-link slaves to their masters
     /// (`F_m += F_s`, `M_m += r × F_s + M_s`) and gather the equation vector.
     pub fn gather(&self, state: &State, fnode: &mut [NodeVec], out: &mut [f64]) {
@@ -702,6 +732,45 @@ mod tests {
                     k[i][j],
                     asm.dofs.describe(i),
                     asm.dofs.describe(j)
+                );
+            }
+        }
+    }
+
+    /// Requirement: the paired product equals two products with the full symmetric
+    /// matrices (from the stored upper triangles), to round-off.
+    #[test]
+    fn paired_symmetric_products_match_dense_products() {
+        let m = model();
+        let asm = Assembler::new(&m).unwrap();
+        let n = asm.neq();
+        let nnz = asm.nnz();
+        let a: Vec<f64> = (0..nnz).map(|i| (i as f64 * 0.37).sin()).collect();
+        let b: Vec<f64> = (0..nnz).map(|i| (i as f64 * 1.13).cos()).collect();
+        let xa: Vec<f64> = (0..n).map(|i| 1.0 + (i as f64 * 0.7).sin()).collect();
+        let xb: Vec<f64> = (0..n).map(|i| (i as f64 * 2.3).cos()).collect();
+        let dense = |v: &[f64], x: &[f64]| {
+            let mut y = vec![0.0; n];
+            for c in 0..n {
+                for p in asm.col_ptr[c]..asm.col_ptr[c + 1] {
+                    let r = asm.row_idx[p];
+                    y[r] += v[p] * x[c];
+                    if r != c {
+                        y[c] += v[p] * x[r];
+                    }
+                }
+            }
+            y
+        };
+        let (mut ya, mut yb) = (vec![0.0; n], vec![0.0; n]);
+        asm.sym_mul_pair((&a, &xa, &mut ya), (&b, &xb, &mut yb));
+        for (y, d) in [(&ya, dense(&a, &xa)), (&yb, dense(&b, &xb))] {
+            for i in 0..n {
+                assert!(
+                    (y[i] - d[i]).abs() <= 1e-12 * (1.0 + d[i].abs()),
+                    "{i}: {} vs {}",
+                    y[i],
+                    d[i]
                 );
             }
         }

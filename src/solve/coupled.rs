@@ -154,6 +154,9 @@ pub struct PassageStats {
     pub coupling_max: usize,
     /// Iterations of the static start.
     pub start_iterations: usize,
+    /// Steps accepted with the rails at rest but a wheel force still switching (see
+    /// [`STALL_TRIALS`]), and the largest force mismatch left at such a step, N.
+    pub stalled: (usize, f64),
     /// Largest relative force balance error of the train over all steps:
     /// |Σ P − Σ m (g + a_z)| / weight.
     pub balance: f64,
@@ -175,6 +178,14 @@ const OMEGA0: f64 = 0.3;
 /// IQN-ILS: columns kept, and from how many past steps.
 const IQN_COLUMNS: usize = 40;
 const IQN_REUSE: usize = 8;
+/// Trials in a row with every wheel's rail at rest (moving by less than a tenth of
+/// `tol_rail`) but some wheel force not settled, after which a step is accepted. The rails
+/// no longer move, so the loads no longer change, yet the train answers the same rails with
+/// forces tens of newtons apart: a contact patch that appears and vanishes from one trial
+/// to the next (the trace-line contact switches between a one- and a two-point contact).
+/// No load update can settle that; the step is accepted with the last trial's forces and
+/// counted, with the mismatch, in [`PassageStats::stalled`].
+pub const STALL_TRIALS: usize = 3;
 
 /// The train on the rails: the [`Interaction`] that the bridge's Newmark iterates with.
 pub struct TrainOnRails {
@@ -214,6 +225,10 @@ pub struct TrainOnRails {
     pub coupling_max: usize,
     /// Worst wheel of the last update: (wheel, force change, rail change).
     worst: (usize, f64, f64),
+    /// Trials in a row in this step with the rails at rest and the forces not settled.
+    calm: usize,
+    /// Steps accepted stalled, and the largest force mismatch left.
+    pub stalled: (usize, f64),
 }
 
 /// The six motions of node `n`: displacement and rotation vector.
@@ -330,6 +345,8 @@ impl TrainOnRails {
             coupling: 0,
             coupling_max: 0,
             worst: (0, 0.0, 0.0),
+            calm: 0,
+            stalled: (0, 0.0),
         })
     }
 
@@ -497,6 +514,7 @@ impl Interaction for TrainOnRails {
     fn predict(&mut self, t1: f64, fext: &mut [NodeVec]) -> Result<()> {
         self.place(t1);
         self.iter = 0;
+        self.calm = 0;
         // linear extrapolation from the last two steps (constant on the first: the static
         // start leaves both equal)
         for ((l, c), b) in self.load.iter_mut().zip(&self.committed).zip(&self.before) {
@@ -528,6 +546,7 @@ impl Interaction for TrainOnRails {
         let first = self.iter == 2;
         let mut worst = (0, 0.0f64, 0.0f64);
         let mut settled = !first;
+        let mut at_rest = !first;
         for (i, d) in self.train.vehicles.iter().enumerate() {
             for (j, c) in d.contacts.iter().enumerate() {
                 let k = NWHEELS * i + j;
@@ -543,6 +562,9 @@ impl Interaction for TrainOnRails {
                 if df > self.tol_force || (!first && dr > self.tol_rail) {
                     settled = false;
                 }
+                if dr > 0.1 * self.tol_rail {
+                    at_rest = false;
+                }
                 if df > worst.1 {
                     worst = (k, df, dr);
                 }
@@ -550,6 +572,12 @@ impl Interaction for TrainOnRails {
         }
         self.worst = worst;
         if settled {
+            return Ok(true);
+        }
+        self.calm = if at_rest { self.calm + 1 } else { 0 };
+        if self.calm >= STALL_TRIALS {
+            self.stalled.0 += 1;
+            self.stalled.1 = self.stalled.1.max(worst.1);
             return Ok(true);
         }
         self.iqn.update(&mut self.x, &self.xt, OMEGA0);
@@ -686,12 +714,19 @@ pub fn passage(
         coupling: coupling.coupling,
         coupling_max: coupling.coupling_max,
         start_iterations,
+        stalled: coupling.stalled,
         balance,
     };
     progress.stage(&format!(
         "passage: done, {} steps, {} coupling iterations (at most {} in a step), {} factorisations, {:.2} s",
         stats.run.steps, stats.coupling, stats.coupling_max, stats.run.factorizations, stats.run.wall_time
     ));
+    if stats.stalled.0 > 0 {
+        progress.stage(&format!(
+            "passage: {} steps accepted with the rails at rest but a wheel force switching (a contact patch appearing and vanishing), leaving up to {:.1} N between the train's and the bridge's wheel forces",
+            stats.stalled.0, stats.stalled.1
+        ));
+    }
     let bridge = rec.finish(nm.stats, ts)?;
     Ok(Passage {
         bridge,

@@ -431,7 +431,7 @@ pub struct Newmark<'m> {
     r: Vec<f64>,
     work: Vec<f64>,
     /// Two right-hand sides (column-major) for a correction split into the Newton part
-    /// and the interaction's load change.
+    /// and the interaction's load change; in a residual, `M a` and `C v`.
     work2: Vec<f64>,
     delta: Vec<f64>,
     vel0: Vec<f64>,
@@ -724,14 +724,12 @@ impl<'m> Newmark<'m> {
         let fscale = self.forces_with(&ts.state, tangent);
         self.kinematics(h, &mut ts.vel, &mut ts.acc);
         let al = self.opts.alpha;
-        self.asm.sym_mul(&self.mass, &ts.acc, &mut self.work);
-        let inertia = norm2(&self.work);
+        let (ma, cv) = self.work2.split_at_mut(self.r.len());
+        self.asm
+            .sym_mul_pair((&self.mass, &ts.acc, ma), (&self.damp, &ts.vel, cv));
+        let inertia = norm2(ma);
         for q in 0..self.r.len() {
-            self.r[q] = -self.work[q] + (1.0 + al) * self.g[q] + al * self.hist[q];
-        }
-        self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
-        for q in 0..self.r.len() {
-            self.r[q] -= (1.0 + al) * self.work[q];
+            self.r[q] = -ma[q] + (1.0 + al) * (self.g[q] - cv[q]) + al * self.hist[q];
         }
         (norm2(&self.r), fscale.max(inertia).max(self.f_ref))
     }
