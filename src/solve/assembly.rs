@@ -752,11 +752,11 @@ mod tests {
         let dense = |v: &[f64], x: &[f64]| {
             let mut y = vec![0.0; n];
             for c in 0..n {
-                for p in asm.col_ptr[c]..asm.col_ptr[c + 1] {
-                    let r = asm.row_idx[p];
-                    y[r] += v[p] * x[c];
+                let cols = asm.col_ptr[c]..asm.col_ptr[c + 1];
+                for (&r, &vp) in asm.row_idx[cols.clone()].iter().zip(&v[cols]) {
+                    y[r] += vp * x[c];
                     if r != c {
-                        y[c] += v[p] * x[r];
+                        y[c] += vp * x[r];
                     }
                 }
             }
