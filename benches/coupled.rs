@@ -172,7 +172,7 @@ fn transient_options(steps: usize) -> TransientOptions {
             f2: 3.0,
         },
         // as m.passage
-        max_iter: 40,
+        max_iter: 100,
         max_cuts: 0,
         progress: false,
         ..TransientOptions::default()

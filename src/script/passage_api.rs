@@ -100,7 +100,9 @@ fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRe
         max_cuts: 0,
         ..TransientOptions::default()
     };
-    let transient = integrator(&o, "passage", base, 40)?;
+    // A step where a contact switches between one and two points (a flange touching
+    // under irregularities) can take several dozen coupling iterations to settle.
+    let transient = integrator(&o, "passage", base, 100)?;
     if !o.has("speed") {
         return Err(Error::input(
             "passage: missing key 'speed' (m/s; 0 for a standing train)",
@@ -194,7 +196,7 @@ pub fn register(api: &mut Api) {
         "passage",
         doc(
             "m.passage(train, #{ track | rails, speed, dt, duration, start, irregularity, lead_in, record, record_dt, file, damping, alpha, beta, gamma, tol_force, tol_disp, max_iter, newton, tol_wheel, tol_rail, wheel, rail, mu, gauge, cant, e, nu, constant }) -> Passage",
-            "Run a train over the bridge with train–bridge coupling (Zhu et al. 2019): vehicles and bridge are integrated by Newmark-β and iterated within each step until the wheel–rail forces change by less than tol_wheel (default 1e-4) × the mean static wheel load and the rails under the wheels move by less than tol_rail (default 1e-7 m) between iterations; the loads are updated by interface quasi-Newton (IQN-ILS). The wheels run on `track` (from m.track; the train must stay on its rails, so lay it with an approach at least as long as the train) or on `rails`: [left ids, right ids], two beam lines (the same one twice for a beam that carries the wheels), off which the wheels are on rigid ground. speed in m/s (0: a standing train; give duration), dt in s (default 0.001). The train starts at rest on the rails in static equilibrium with the bridge, its first axle at the start of the bridge unless `start` gives the x of its front coupler face, and the run lasts until its last axle has left the bridge unless `duration` (s) is given. irregularity (x = 0 at the train's rear coupler face at the start) fades in over lead_in m (default 20). Bridge options as in m.transient (damping, alpha or beta/gamma, tol_force, tol_disp, max_iter (40), newton); contact options as in tr.run (wheel, rail, mu, gauge, cant, e, nu, constant). record: #{ nodes, cables } every record_dt s (default dt) into `file` (CSV, default passage_N.csv). The model's state is left unchanged.",
+            "Run a train over the bridge with train–bridge coupling (Zhu et al. 2019): vehicles and bridge are integrated by Newmark-β and iterated within each step until the wheel–rail forces change by less than tol_wheel (default 1e-4) × the mean static wheel load and the rails under the wheels move by less than tol_rail (default 1e-7 m) between iterations; the loads are updated by interface quasi-Newton (IQN-ILS). The wheels run on `track` (from m.track; the train must stay on its rails, so lay it with an approach at least as long as the train) or on `rails`: [left ids, right ids], two beam lines (the same one twice for a beam that carries the wheels), off which the wheels are on rigid ground. speed in m/s (0: a standing train; give duration), dt in s (default 0.001). The train starts at rest on the rails in static equilibrium with the bridge, its first axle at the start of the bridge unless `start` gives the x of its front coupler face, and the run lasts until its last axle has left the bridge unless `duration` (s) is given. irregularity (x = 0 at the train's rear coupler face at the start) fades in over lead_in m (default 20). Bridge options as in m.transient (damping, alpha or beta/gamma, tol_force, tol_disp, max_iter (100), newton); contact options as in tr.run (wheel, rail, mu, gauge, cant, e, nu, constant). record: #{ nodes, cables } every record_dt s (default dt) into `file` (CSV, default passage_N.csv). The model's state is left unchanged.",
             example!("print(p);\nprint(p.max(\"dP/P\"));"),
         ),
     )
