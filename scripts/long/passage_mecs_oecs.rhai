@@ -1,15 +1,21 @@
 // A heavy-haul train (an SS4 locomotive half and ten C80 wagons) crosses the quickstart
-// cable-stayed bridge at 100 km/h on a ballasted track with FRA class 5 irregularities,
+// cable-stayed bridge at 60 km/h on a ballasted track with FRA class 5 irregularities,
 // with train–bridge coupling (vehicles and bridge iterated to agreement at every step).
 // The stays are modelled two ways: MECS (10 segments each, their own sag and vibration)
 // and OECS (one element each, Ernst's modulus). Plotted side by side: the deck's vertical
 // acceleration at the west midspan, the tension of the longest stay, and the wheel forces
 // of the first wheelset (left wheel).
 //
-//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 10 minutes)
+//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 15 minutes)
 //
-// scripts/long/ holds runs too long for the test suite (which runs every script in
-// scripts/); this one has not yet been run to the end.
+// Why 60 km/h and not the wagons' 100: at 100 km/h a C80 wheelset leaves the rail
+// altogether at t = 12.5 s (both wheels off; the vehicle step cannot continue), and on a
+// rigid track the same train does so at 80 and 100 km/h too. The presets carry no
+// friction-wedge damping (their source leaves it out), so the car bodies ride almost
+// undamped; at 60 km/h the wheels still unload briefly (Q/P and dP/P below say how far).
+//
+// scripts/long/ holds runs too long for the test suite (which runs every script directly
+// in scripts/).
 
 import "bridges" as bridges;
 import "vehicles" as lib;
@@ -29,7 +35,7 @@ for segs in [10, 1] {
     let t = m.track(#{ deck: b.deck, approach: tr.length() + 5.0, ballast_density: 0.0 });
     let r = m.shape(#{ nodes: b.anchors, cables: b.stays, tol: 1e-4 });
     let mid = b.mid[0];
-    let p = m.passage(tr, #{ track: t, speed: kmh(100), dt: 0.001, irregularity: irr,
+    let p = m.passage(tr, #{ track: t, speed: kmh(60), dt: 0.001, irregularity: irr,
                              damping: #{ zeta: 0.02, f1: 0.3, f2: 5.0 },
                              record: #{ nodes: [mid], cables: [b.longest] }, record_dt: 0.005 });
     let s = p.stats();
