@@ -6,7 +6,7 @@
 // acceleration at the west midspan, the tension of the longest stay, and the wheel forces
 // of the first wheelset (left wheel).
 //
-//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 15 minutes)
+//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 20-25 minutes)
 //
 // Why 60 km/h and not the wagons' 100: at 100 km/h a C80 wheelset leaves the rail
 // altogether at t = 12.5 s (both wheels off; the vehicle step cannot continue), and on a
