@@ -71,6 +71,8 @@ pub struct VehicleDynamics {
     /// same rail motion with forces that differ by the integration error, and the
     /// coupling could not converge.
     split: usize,
+    /// A whole-step trial of the current step has converged: the next trial starts from it.
+    warm: bool,
 }
 
 /// A Newton correction below this is converged (m or rad): 0.1 nm against contact
@@ -128,6 +130,7 @@ impl VehicleDynamics {
             refactors: 0,
             substeps: 0,
             split: 1,
+            warm: false,
         };
         d.equilibrate(rails)?;
         let (u, v) = (d.u, d.v);
@@ -313,8 +316,10 @@ impl VehicleDynamics {
             result = self.step(rails, time);
             if result.is_ok() {
                 self.trial_rails = *rails;
+                self.warm = true;
                 return result;
             }
+            self.warm = false;
         }
         let dt = self.dt;
         let saved = (self.u, self.v, self.a, self.committed_contacts);
@@ -372,8 +377,14 @@ impl VehicleDynamics {
         let a0 = 1.0 / (BETA * dt * dt);
         let a2 = 1.0 / (BETA * dt);
         let a3 = 1.0 / (2.0 * BETA) - 1.0;
-        self.contacts = self.committed_contacts;
-        let mut u = self.u + self.v * dt + self.a * (0.5 * dt * dt);
+        // From the last trial of this step when there is one (the rails moved a fraction of
+        // a micrometre since), else from the Newmark predictor.
+        let mut u = if self.warm && self.split == 1 {
+            self.ut
+        } else {
+            self.contacts = self.committed_contacts;
+            self.u + self.v * dt + self.a * (0.5 * dt * dt)
+        };
         let mut f = Vec31::zeros();
         let mut last = f64::INFINITY;
         for it in 0..MAX_ITER {
@@ -468,6 +479,7 @@ impl VehicleDynamics {
         self.commit_inner();
         self.committed_rails = self.trial_rails;
         self.split = 1;
+        self.warm = false;
     }
 
     fn commit_inner(&mut self) {
@@ -485,6 +497,7 @@ impl VehicleDynamics {
         self.contacts = self.committed_contacts;
         self.trial_rails = self.committed_rails;
         self.split = 1;
+        self.warm = false;
     }
 }
 
