@@ -719,9 +719,9 @@ impl<'m> Newmark<'m> {
     }
 
     /// Residual `r = (1+α)(g − C v) − M a + α(C v₀ − g₀)` into `self.r` at the current
-    /// iterate; returns (‖r‖, scale).
-    fn residual(&mut self, ts: &mut TransientState, h: f64, tangent: bool) -> (f64, f64) {
-        let fscale = self.forces_with(&ts.state, tangent);
+    /// iterate; returns (‖r‖ / scale, scale).
+    fn residual(&mut self, ts: &mut TransientState, h: f64) -> (f64, f64) {
+        let fscale = self.forces(&ts.state);
         self.kinematics(h, &mut ts.vel, &mut ts.acc);
         let al = self.opts.alpha;
         let (ma, cv) = self.work2.split_at_mut(self.r.len());
@@ -731,7 +731,26 @@ impl<'m> Newmark<'m> {
         for q in 0..self.r.len() {
             self.r[q] = -ma[q] + (1.0 + al) * (self.g[q] - cv[q]) + al * self.hist[q];
         }
-        (norm2(&self.r), fscale.max(inertia).max(self.f_ref))
+        let scale = fscale.max(inertia).max(self.f_ref);
+        (norm2(&self.r) / scale, scale)
+    }
+
+    /// Largest translation and largest rotation in the equation vector `x` (NaN-proof:
+    /// a non-finite entry makes the result non-finite).
+    fn largest_motion(&self, x: &[f64]) -> (f64, f64) {
+        let (mut du, mut dth) = (0.0f64, 0.0f64);
+        for (&v, &(_, d)) in x.iter().zip(&self.asm.dofs.eq_dof) {
+            let a = v.abs();
+            if !a.is_finite() {
+                return (f64::INFINITY, f64::INFINITY);
+            }
+            if d < 3 {
+                du = du.max(a);
+            } else {
+                dth = dth.max(a);
+            }
+        }
+        (du, dth)
     }
 
     fn worst_eq(&self) -> usize {
@@ -809,12 +828,13 @@ impl<'m> Newmark<'m> {
         let mut linear = false;
         loop {
             crate::interrupt::check().map_err(StepFailure::Fatal)?;
+            // (relative residual, force scale) when the full residual is known
             let mut known = None;
             if linear {
                 self.kinematics(h, &mut ts.vel, &mut ts.acc);
                 self.r.fill(0.0);
             } else {
-                known = Some(self.residual(ts, h, false));
+                known = Some(self.residual(ts, h));
             }
             // With load changes on top of a full residual, the correction is solved for
             // both and for the residual alone (one solve with two right-hand sides): the
@@ -838,10 +858,9 @@ impl<'m> Newmark<'m> {
             };
             if linear && settled {
                 // the interaction pushed no change: the residual is the bridge's own
-                known = Some(self.residual(ts, h, false));
+                known = Some(self.residual(ts, h));
             }
-            if let Some((rn, scale)) = known {
-                let rel = rn / scale;
+            if let Some((rel, scale)) = known {
                 if !rel.is_finite() {
                     return Err(StepFailure::Diverged(rel, self.worst_eq()));
                 }
@@ -857,11 +876,11 @@ impl<'m> Newmark<'m> {
                 }
             }
             if k == max_iter {
-                let (rn, scale) = match known {
+                let (rel, _) = match known {
                     Some(k) => k,
-                    None => self.residual(ts, h, false),
+                    None => self.residual(ts, h),
                 };
-                return Err(StepFailure::Diverged(rn / scale, self.worst_eq()));
+                return Err(StepFailure::Diverged(rel, self.worst_eq()));
             }
             // While an interaction is still moving its loads, a slow fall of the residual
             // is the interaction's, which a new tangent would not help.
@@ -869,8 +888,7 @@ impl<'m> Newmark<'m> {
                 NewtonMode::Full => true,
                 NewtonMode::Modified { ratio } => {
                     self.factor_h != h
-                        || known.is_some_and(|(rn, scale)| {
-                            let rel = rn / scale;
+                        || known.is_some_and(|(rel, _)| {
                             settled && k > 0 && rel > tol_f && rel > ratio * prev
                         })
                 }
@@ -879,8 +897,8 @@ impl<'m> Newmark<'m> {
                 self.forces_with(&ts.state, true);
                 self.refactor(h)?;
             }
-            if let Some((rn, scale)) = known {
-                prev = rn / scale;
+            if let Some((rel, _)) = known {
+                prev = rel;
             }
             let n = self.r.len();
             if split {
@@ -892,21 +910,8 @@ impl<'m> Newmark<'m> {
                 self.factor.solve_in_place(&mut self.work);
             }
             self.stats.iterations += 1;
-            let newton_part = if split {
-                &self.work2[n..]
-            } else {
-                &self.work[..]
-            };
-            let (mut du, mut dth) = (0.0f64, 0.0f64);
-            for (q, &(_, d)) in self.asm.dofs.eq_dof.iter().enumerate() {
-                let x = newton_part[q].abs();
-                if d < 3 {
-                    du = du.max(x);
-                } else {
-                    dth = dth.max(x);
-                }
-            }
-            if !(du.is_finite() && dth.is_finite()) || self.work.iter().any(|x| !x.is_finite()) {
+            let (du, dth) = self.largest_motion(&self.work);
+            if !(du.is_finite() && dth.is_finite()) {
                 return Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()));
             }
             self.asm.update(&mut ts.state, &self.work);
@@ -915,6 +920,11 @@ impl<'m> Newmark<'m> {
             }
             // a correction for a load change alone leaves the Newton test as it was
             if !linear {
+                let (du, dth) = if split {
+                    self.largest_motion(&self.work2[n..])
+                } else {
+                    (du, dth)
+                };
                 dx_ok = du <= tol_d * self.l_ref && dth <= tol_d;
             }
             k += 1;

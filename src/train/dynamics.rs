@@ -379,7 +379,7 @@ impl VehicleDynamics {
         let a3 = 1.0 / (2.0 * BETA) - 1.0;
         // From the last trial of this step when there is one (the rails moved a fraction of
         // a micrometre since), else from the Newmark predictor.
-        let mut u = if self.warm && self.split == 1 {
+        let mut u = if self.warm {
             self.ut
         } else {
             self.contacts = self.committed_contacts;
