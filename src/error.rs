@@ -23,6 +23,10 @@ pub enum Error {
     /// A nonlinear solution (static load step or time step) that did not converge.
     #[error("{0}")]
     NoConvergence(String),
+    /// An equilibrium that was found but cannot stand: negative pivots of the tangent (a
+    /// buckled or snapping structure), or strains no bridge material survives.
+    #[error("{0}")]
+    Unstable(String),
     /// The user pressed Ctrl-C while an analysis was running.
     #[error("interrupted by the user")]
     Interrupted,

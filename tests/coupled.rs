@@ -242,11 +242,13 @@ fn default_coupling_tolerances_give_the_converged_answer() {
     for key in ["stalled_default", "stalled_tight"] {
         assert_eq!(r[key].as_int().unwrap(), 0, "{key}");
     }
-    // The iteration count is pinned (deterministic, unlike a time): 3.76 per step with the
-    // diagonal model under IQN-ILS, 4.53 with plain IQN-ILS (40 columns from 8 steps). An
-    // update that loses its per-wheel model shows here first.
+    // The iteration count is pinned (deterministic, unlike a time): 4.06 per step with the
+    // diagonal model under IQN-ILS, with Rayleigh damping on the structure only (the pads
+    // and ballast keep their own dashpots, so the rail rings a little longer than under
+    // damping on everything, which gives 3.76). An update that loses its per-wheel model
+    // shows here first.
     let it = num(&r, "it_default");
-    assert!(it < 4.0, "{it:.2} coupling iterations per step");
+    assert!(it < 4.2, "{it:.2} coupling iterations per step");
 }
 
 /// Requirement: a step that will not converge stops the passage with the time, the bridge

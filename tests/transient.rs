@@ -8,7 +8,7 @@ use stayrail::model::{ElementDef, Material, Model, Section};
 use stayrail::results::RecordSpec;
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{
-    transient, Damping, Initial, Newmark, NodeValue, TimeLoad, TransientOptions,
+    transient, Damping, DampingRegion, Initial, Newmark, NodeValue, TimeLoad, TransientOptions,
 };
 use stayrail::solve::statics::{external_load, StaticSolver, StaticsOptions};
 use stayrail::solve::State;
@@ -148,6 +148,8 @@ fn rayleigh_damping_gives_requested_ratio() {
         f1: f,
         f2: 4.0 * f,
     };
+    // the SDOF is a spring, which Rayleigh damping leaves alone unless asked
+    opts.damping_on = DampingRegion::All;
     opts.initial.disp = vec![NodeValue {
         node: 1,
         dof: 0,

@@ -22,7 +22,9 @@ for axis in ["y", "z"] {
     let f = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     if axis == "y" { f[4] = M; } else { f[5] = M; }
     m.load(nodes[n], f);
-    let st = m.statics(#{ steps: 20 });
+    // A fixed-direction end moment this large buckles a real beam out of its plane (the
+    // circle has two negative pivots in 3D); the benchmark is the equilibrium itself.
+    let st = m.statics(#{ steps: 20, allow_unstable: true });
     let d = st.disp(nodes[n]);
     // Tip position relative to the root.
     let x = L + d[0];

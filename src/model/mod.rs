@@ -195,6 +195,14 @@ pub struct Model {
     pub rigid: Vec<(usize, usize)>,
     /// Gravitational acceleration (m/s², acting in −z); 0 = no self-weight.
     pub gravity: f64,
+    /// Elements laid as track (rails, pads, ballast springs): left out of the structure's
+    /// Rayleigh damping, since the track carries its own dashpots.
+    #[serde(default)]
+    pub track_elements: Vec<usize>,
+    /// Nodes laid as track (rail nodes, half-sleepers), whose lumped masses are likewise
+    /// left out.
+    #[serde(default)]
+    pub track_nodes: Vec<usize>,
 }
 
 fn positive(ctx: &str, key: &str, x: f64) -> Result<f64> {

@@ -157,8 +157,9 @@ pub struct Recorder {
     nodes: Vec<usize>,
     /// (stay, segment count) of each recorded cable.
     cables: Vec<(usize, usize)>,
-    /// Element ids of the recorded segments, in column order.
-    segments: Vec<usize>,
+    /// Element ids of the recorded segments, in column order, and whether each is
+    /// tension-only (its committed elastic force is then negative while it hangs slack).
+    segments: Vec<(usize, bool)>,
     envelope: Envelope,
 }
 
@@ -174,7 +175,7 @@ impl Recorder {
             model.check_stay("record: cables", c)?;
             let s = &model.stays[c];
             cables.push((c, s.elements.len()));
-            segments.extend_from_slice(&s.elements);
+            segments.extend(s.elements.iter().map(|&e| (e, s.slack)));
         }
         let tmp = tmp_path(&spec.file);
         let io = |source| Error::Io {
@@ -244,8 +245,9 @@ impl Recorder {
                     }
                 }
             }
-            for &e in &self.segments {
-                write!(self.out, ",{}", st.cable[e].force)?;
+            for &(e, slack) in &self.segments {
+                let p = st.cable[e].force;
+                write!(self.out, ",{}", if slack { p.max(0.0) } else { p })?;
             }
             writeln!(self.out)
         })();

@@ -6,11 +6,10 @@
 use super::opts::{finite, index, indices, to_array, vec_n, Opts};
 use super::{doc, Api, Doc, OrRhai, Rr};
 use crate::model::cable::StaySpec;
-use crate::model::element::cable;
 use crate::model::{Material, Model, Section};
 use crate::solve::assembly::NodeVec;
 use crate::solve::shape::{find_shape, ShapeOptions};
-use crate::solve::statics::{StaticSolver, StaticsOptions, StaticsReport};
+use crate::solve::statics::{segment_force, Control, StaticSolver, StaticsOptions, StaticsReport};
 use crate::solve::State;
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};
@@ -105,20 +104,44 @@ fn statics_options(map: &Map) -> Result<StaticsOptions> {
     let o = Opts::new(
         map,
         "statics",
-        &["steps", "max_iter", "tol_force", "tol_disp", "max_cuts"],
+        &[
+            "steps",
+            "max_iter",
+            "tol_force",
+            "tol_disp",
+            "max_cuts",
+            "control",
+            "allow_unstable",
+            "max_strain",
+        ],
     )?;
     let d = StaticsOptions::default();
+    let control = match o.map_opt("control")? {
+        None => Control::Load,
+        Some(c) => {
+            let c = Opts::new(&c, "statics: control", &["node", "dof", "to"])?;
+            Control::Displacement {
+                node: index(c.req("node")?, "statics: control: 'node'")?,
+                dof: crate::results::dof_index(&c.req_str("dof")?)
+                    .map_err(|e| Error::input(format!("statics: control: {e}")))?,
+                to: c.req_num("to")?,
+            }
+        }
+    };
     Ok(StaticsOptions {
         steps: o.int_or("steps", 10)?,
         max_iter: o.int_or("max_iter", d.max_iter)?,
         tol_force: o.num_or("tol_force", d.tol_force)?,
         tol_disp: o.num_or("tol_disp", d.tol_disp)?,
         max_cuts: o.int_or("max_cuts", d.max_cuts)?,
+        control,
+        allow_unstable: o.bool_or("allow_unstable", d.allow_unstable)?,
+        max_strain: o.num_or("max_strain", d.max_strain)?,
     })
 }
 
 /// Solve the statics of the session's model from its current state; the converged state
-/// becomes the reference state.
+/// becomes the reference state. Warnings go to stderr as well as into the result.
 fn run_statics(mr: &ModelRef, opts: &StaticsOptions) -> Result<StaticsResult> {
     let mut s = mr.write();
     let Session { model, state } = &mut *s;
@@ -126,6 +149,9 @@ fn run_statics(mr: &ModelRef, opts: &StaticsOptions) -> Result<StaticsResult> {
     let mut trial = state.clone();
     let mut solver = StaticSolver::new(model)?;
     let report = solver.solve(&mut trial, opts)?;
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
     let reactions = solver.reactions(&trial);
     *state = trial;
     Ok(StaticsResult {
@@ -136,19 +162,10 @@ fn run_statics(mr: &ModelRef, opts: &StaticsOptions) -> Result<StaticsResult> {
 }
 
 fn tensions(s: &Session, stay: usize) -> Vec<f64> {
-    let (m, st) = (&s.model, &s.state);
-    m.stays[stay]
+    s.model.stays[stay]
         .elements
         .iter()
-        .map(|&e| {
-            let crate::model::ElementDef::Cable { nodes: [a, b], .. } = m.elements[e] else {
-                return 0.0;
-            };
-            let (d0, du) = st.chord(m, a, b);
-            let p = m.stays[stay].props(m.length(&m.elements[e]));
-            let (_, el) = cable::length_and_elongation(&d0, &du);
-            cable::basic_force(&p, &st.cable[e], el)
-        })
+        .map(|&e| segment_force(&s.model, &s.state, e))
         .collect()
 }
 
@@ -303,7 +320,7 @@ pub fn register(api: &mut Api) {
         "cable",
         doc(
             "m.cable(a, b, #{ e, area, tension, rho, segments, slack }) -> cable id",
-            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus at its initial stress P0/area), slack (default false; true = tension-only).",
+            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus at its initial stress P0/area), slack (default true: tension-only, as a real stay; false lets the cable carry compression, and statics warns when it does).",
             "let m = model();\nlet a = m.node(0, 0, 100);\nlet b = m.node(150, 0, 0);\nm.fix(a, \"all\");\nm.fix(b, \"all\");\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.0157, tension: 5.0e6, segments: 10 });\nprint(m.cable_nodes(c));",
         ),
     )
@@ -319,7 +336,7 @@ pub fn register(api: &mut Api) {
                 tension: o.req_num("tension")?,
                 rho: o.num_or("rho", 7850.0)?,
                 segments: o.int_or("segments", 10)?,
-                slack: o.bool_or("slack", false)?,
+                slack: o.bool_or("slack", true)?,
             };
             Ok(s.model.add_stay(a, b, spec)? as i64)
         };
@@ -440,8 +457,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "statics",
         doc(
-            "m.statics([#{ steps, max_iter, tol_force, tol_disp, max_cuts }]) -> Statics",
-            "Nonlinear static solution (Newton–Raphson with load stepping) of self-weight and nodal loads, starting from the current state; the converged state becomes the model's reference state (for m.tension, modes and transient analyses). steps: load increments (default 10); max_iter: Newton iterations per increment (40); tol_force: relative residual (1e-9); tol_disp: displacement increment relative to the model size, and in rad for rotations (1e-9); max_cuts: halvings of a diverging increment (10).",
+            "m.statics([#{ steps, max_iter, tol_force, tol_disp, max_cuts, control, allow_unstable, max_strain }]) -> Statics",
+            "Nonlinear static solution (Newton–Raphson) starting from the current state; the converged state becomes the model's reference state (for m.tension, modes and transient analyses). The load the current state is in equilibrium with is held (the dead load after a first statics or m.shape); what was added since (the live load) is applied in increments, so a second statics with nothing changed does nothing. From the undeformed state, self-weight, loads and stay prestress are ramped together. steps: increments (default 10; an increment that diverges is halved, and grows back after four that converge); max_iter: Newton iterations per increment (40); tol_force: relative residual (1e-9); tol_disp: displacement increment relative to the model size, and in rad for rotations (1e-9); max_cuts: halvings of a diverging increment (10); control: #{ node, dof, to } drives node's direction dof (\"ux\", \"uy\" or \"uz\") to the displacement to (m) and finds the live load's factor (st.load_factor()), which follows a path past a limit point such as a buckling load; allow_unstable (false): return an equilibrium whose tangent has negative pivots instead of an error; max_strain (0.05): the largest axial strain accepted in a beam or cable.",
             "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(4, 0, 0);\nm.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics(#{ steps: 2 });\nprint(st.disp(b));\nprint(st.reaction(a));",
         ),
     )
@@ -514,6 +531,32 @@ pub fn register(api: &mut Api) {
         ),
     )
     .register_into_engine(api.engine, |r: &mut StaticsResult| r.report.iterations as i64);
+
+    api.reg(
+        "load_factor",
+        doc(
+            "st.load_factor() -> float",
+            "The factor of the live load at the end of a static solution: 1 under load control; under displacement control (control: #{ node, dof, to }), the load the structure carries at the driven displacement, as a multiple of the loads added since the last statics.",
+            "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 0 });\nlet s = section(#{ a: 0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(4, 0, 0);\nm.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics(#{ control: #{ node: b, dof: \"uz\", to: -0.01 } });\nprint(st.load_factor());",
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut StaticsResult| r.report.load_factor);
+
+    api.reg(
+        "warnings",
+        doc(
+            "st.warnings() -> [string]",
+            "Warnings on the equilibrium a static solution reached: a cable built with slack: false that carries compression. They are printed on stderr as well.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(0, 0, 1);\nm.fix(a, \"all\");\nm.spring(a, b, #{ kx: 1e6, ky: 1e6, kz: 1e6 });\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nprint(m.statics().warnings());",
+        ),
+    )
+    .register_into_engine(api.engine, |r: &mut StaticsResult| -> Array {
+        r.report
+            .warnings
+            .iter()
+            .map(|w| Dynamic::from(w.clone()))
+            .collect()
+    });
 
     api.reg(
         "tension",

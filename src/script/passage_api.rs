@@ -94,10 +94,12 @@ fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRe
             "passage: 'dt' must be > 0 (s), got {dt}"
         )));
     }
+    let (damping, damping_on) = damping(&o)?;
     let base = TransientOptions {
         dt,
         duration: dt,
-        damping: damping(&o)?,
+        damping,
+        damping_on,
         max_cuts: 0,
         ..TransientOptions::default()
     };

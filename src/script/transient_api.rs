@@ -10,7 +10,7 @@ use crate::plot::{line_chart, Chart, Series};
 use crate::results::{dof_index, History, Quantity, RecordSpec};
 use crate::solve::moving::{AxleLoads, MovingLoad};
 use crate::solve::newmark::{
-    transient, Damping, Initial, NewtonMode, NodeValue, TimeLoad, TransientOptions,
+    transient, Damping, DampingRegion, Initial, NewtonMode, NodeValue, TimeLoad, TransientOptions,
 };
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};
@@ -44,27 +44,54 @@ const TRANSIENT_KEYS: &[&str] = &[
     "file",
 ];
 
-pub(super) fn damping(o: &Opts) -> Result<Damping> {
+/// The `damping` option: `#{ zeta, f1, f2 }` or `#{ a0, a1 }`, and where it acts,
+/// `on: "structure" | "all" | [element ids]` (default "structure").
+pub(super) fn damping(o: &Opts) -> Result<(Damping, DampingRegion)> {
     let Some(m) = o.map_opt("damping")? else {
-        return Ok(Damping::None);
+        return Ok((Damping::None, DampingRegion::Structure));
     };
-    let d = Opts::new(&m, "transient: damping", &["zeta", "f1", "f2", "a0", "a1"])?;
+    let d = Opts::new(
+        &m,
+        "transient: damping",
+        &["zeta", "f1", "f2", "a0", "a1", "on"],
+    )?;
+    let on = match d.get("on") {
+        None => DampingRegion::Structure,
+        Some(v) if v.is_array() => {
+            DampingRegion::Elements(indices(v, "transient: damping 'on'")?)
+        }
+        Some(v) => match v.clone().into_string().as_deref() {
+            Ok("structure") => DampingRegion::Structure,
+            Ok("all") => DampingRegion::All,
+            _ => {
+                return Err(Error::input(format!(
+                    "transient: damping 'on' must be \"structure\", \"all\" or an array of element ids, got {v}"
+                )))
+            }
+        },
+    };
     if d.has("zeta") || d.has("f1") || d.has("f2") {
         if d.has("a0") || d.has("a1") {
             return Err(Error::input(
                 "transient: damping: give either #{ zeta, f1, f2 } or #{ a0, a1 }, not both",
             ));
         }
-        return Ok(Damping::Ratio {
-            zeta: d.req_num("zeta")?,
-            f1: d.req_num("f1")?,
-            f2: d.req_num("f2")?,
-        });
+        return Ok((
+            Damping::Ratio {
+                zeta: d.req_num("zeta")?,
+                f1: d.req_num("f1")?,
+                f2: d.req_num("f2")?,
+            },
+            on,
+        ));
     }
-    Ok(Damping::Rayleigh {
-        a0: d.num_or("a0", 0.0)?,
-        a1: d.num_or("a1", 0.0)?,
-    })
+    Ok((
+        Damping::Rayleigh {
+            a0: d.num_or("a0", 0.0)?,
+            a1: d.num_or("a1", 0.0)?,
+        },
+        on,
+    ))
 }
 
 fn moving(o: &Opts) -> Result<Option<MovingLoad>> {
@@ -226,10 +253,12 @@ pub(super) fn record_spec(o: &Opts, ctx: &str, stem: &str, env: &ScriptEnv) -> R
 fn options(map: &Map, env: &ScriptEnv) -> Result<(TransientOptions, RecordSpec)> {
     let o = Opts::new(map, "transient", TRANSIENT_KEYS)?;
     let d = TransientOptions::default();
+    let (damping, damping_on) = damping(&o)?;
     let base = TransientOptions {
         dt: o.req_num("dt")?,
         duration: o.req_num("duration")?,
-        damping: damping(&o)?,
+        damping,
+        damping_on,
         moving: moving(&o)?,
         loads: time_loads(&o)?,
         initial: initial(&o)?,
@@ -326,7 +355,7 @@ pub fn register(api: &mut Api) {
         "transient",
         doc(
             "m.transient(#{ dt, duration, beta, gamma, alpha, damping, moving, loads, initial, record, newton, tol_force, tol_disp, max_iter, max_cuts, file }) -> History",
-            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables } streamed to a CSV file (file, default transient_N.csv in the output folder); envelopes cover every node. dt and duration in s are required.",
+            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots; on: where it acts, \"structure\" (default: beams and cables off the track and the masses off it, so that pads and ballast keep only their own dashpots), \"all\", or an array of element ids. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables } streamed to a CSV file (file, default transient_N.csv in the output folder); envelopes cover every node. dt and duration in s are required.",
             example!("print(h);\nprint(h.peak(n[4], \"uz\"));"),
         ),
     )

@@ -303,7 +303,31 @@ impl Assembler {
         model: &Model,
         state: &State,
         fnode: &mut [NodeVec],
+        values: Option<&mut [f64]>,
+    ) {
+        self.resisting_impl(model, state, fnode, values, None);
+    }
+
+    /// As [`Assembler::resisting`], from the elements with `keep[id]` alone (the region
+    /// of a damping matrix).
+    pub fn resisting_of(
+        &self,
+        model: &Model,
+        state: &State,
+        fnode: &mut [NodeVec],
+        values: Option<&mut [f64]>,
+        keep: &[bool],
+    ) {
+        self.resisting_impl(model, state, fnode, values, Some(keep));
+    }
+
+    fn resisting_impl(
+        &self,
+        model: &Model,
+        state: &State,
+        fnode: &mut [NodeVec],
         mut values: Option<&mut [f64]>,
+        keep: Option<&[bool]>,
     ) {
         fnode.fill([0.0; 6]);
         if let Some(v) = values.as_deref_mut() {
@@ -312,6 +336,9 @@ impl Assembler {
         let mut f = [0.0; 12];
         let mut k = SMatrix::<f64, 12, 12>::zeros();
         for (id, e) in model.elements.iter().enumerate() {
+            if keep.is_some_and(|k| !k[id]) {
+                continue;
+            }
             f.fill(0.0);
             let want_k = values.is_some();
             element_response(model, state, id, &mut f, want_k.then_some(&mut k));
@@ -356,9 +383,35 @@ impl Assembler {
     /// Assemble the mass matrix (upper triangle, zeroed first): consistent beam mass, lumped
     /// cable mass (Eq. 10 of the paper) and nodal masses.
     pub fn mass(&self, model: &Model, state: &State, values: &mut [f64]) {
+        self.mass_impl(model, state, values, None);
+    }
+
+    /// As [`Assembler::mass`], from the elements with `elems[id]` and the lumped masses of
+    /// the nodes with `nodes[n]` alone (the region of a damping matrix).
+    pub fn mass_of(
+        &self,
+        model: &Model,
+        state: &State,
+        values: &mut [f64],
+        elems: &[bool],
+        nodes: &[bool],
+    ) {
+        self.mass_impl(model, state, values, Some((elems, nodes)));
+    }
+
+    fn mass_impl(
+        &self,
+        model: &Model,
+        state: &State,
+        values: &mut [f64],
+        keep: Option<(&[bool], &[bool])>,
+    ) {
         values.fill(0.0);
         let mut m = SMatrix::<f64, 12, 12>::zeros();
         for (id, e) in model.elements.iter().enumerate() {
+            if keep.is_some_and(|(k, _)| !k[id]) {
+                continue;
+            }
             m.fill(0.0);
             let mu = model.element_mass_per_length(e);
             let l = model.length(e);
@@ -389,7 +442,7 @@ impl Assembler {
             self.scatter(&self.elems[id], state, &m, values);
         }
         for (n, &mn) in model.mass.iter().enumerate() {
-            if mn == 0.0 {
+            if mn == 0.0 || keep.is_some_and(|(_, k)| !k[n]) {
                 continue;
             }
             m.fill(0.0);

@@ -100,6 +100,15 @@ impl DofMap {
         }
     }
 
+    /// The equation of direction `dof` (0–5) of node `node`, if the node owns it (not
+    /// fixed, not a rigid-link slave, a rotation only on a node that has rotations).
+    pub fn equation(&self, node: usize, dof: usize) -> Option<usize> {
+        match self.nodes.get(node)? {
+            NodeDofs::Own(eq) if dof < 6 && eq[dof] != NONE => Some(eq[dof]),
+            _ => None,
+        }
+    }
+
     /// "node N direction D" for equation `eq`.
     pub fn describe(&self, eq: usize) -> (usize, &'static str) {
         let (n, d) = self.eq_dof[eq];

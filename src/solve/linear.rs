@@ -41,6 +41,12 @@ pub struct Factor {
     pub factorizations: usize,
     /// Number of negative pivots of the last factorisation (inertia).
     pub negative_pivots: usize,
+    /// The equation whose pivot is the most negative relative to its scale, if any is
+    /// negative: where an unstable equilibrium is most unstable.
+    pub most_negative: Option<usize>,
+    /// The smallest |pivot| of the last factorisation relative to its scale: near the
+    /// round-off level, the signs of the pivots (the inertia) are not to be trusted.
+    pub smallest_pivot: f64,
 }
 
 impl Factor {
@@ -77,11 +83,25 @@ impl Factor {
             perm_fwd,
             factorizations: 0,
             negative_pivots: 0,
+            most_negative: None,
+            smallest_pivot: f64::INFINITY,
         }
     }
 
-    /// Factorise the matrix with upper-triangle `values` (in the pattern's order).
+    /// Factorise the matrix with upper-triangle `values` (in the pattern's order). A pivot
+    /// is judged against the magnitude of its own diagonal entry.
     pub fn factorize(&mut self, values: &[f64]) -> Result<(), FactorError> {
+        self.factorize_scaled(values, None)
+    }
+
+    /// As [`Factor::factorize`], judging the pivot of equation `q` against `scale[q]`
+    /// when given: for a shifted matrix `K − σM`, whose diagonal can itself cancel to
+    /// nearly nothing, `|K_qq| + |σ M_qq|` is a scale that cannot vanish.
+    pub fn factorize_scaled(
+        &mut self,
+        values: &[f64],
+        scale: Option<&[f64]>,
+    ) -> Result<(), FactorError> {
         let a = SparseColMatRef::new(self.pattern.as_ref(), values);
         let stack = MemStack::new(&mut self.mem);
         let res = self.symbolic.factorize_numeric_ldlt(
@@ -111,17 +131,29 @@ impl Factor {
         };
         let mut neg = 0;
         let mut bad = None;
+        let mut most = (None, 0.0f64);
+        let mut smallest = f64::INFINITY;
         self.for_each_pivot(|k, d| {
             let q = self.perm_fwd[k];
-            let scale = diag(q);
+            let scale = match scale {
+                Some(s) => s[q],
+                None => diag(q),
+            };
+            smallest = smallest.min(d.abs() / scale);
             if !d.is_finite() || d.abs() <= 1e-11 * scale || scale == 0.0 {
                 bad.get_or_insert(q);
             }
             if d < 0.0 {
                 neg += 1;
+                let rel = d / scale.max(f64::MIN_POSITIVE);
+                if rel < most.1 {
+                    most = (Some(q), rel);
+                }
             }
         });
         self.negative_pivots = neg;
+        self.most_negative = most.0;
+        self.smallest_pivot = smallest;
         match bad {
             Some(eq) => Err(FactorError::Singular { eq }),
             None => Ok(()),

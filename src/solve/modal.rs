@@ -365,12 +365,7 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
         )));
     }
     let mut report = slicing::SliceReport::default();
-    let mut pencil = Pencil {
-        k: &k,
-        m: &m,
-        mass: &mass,
-        buf: vec![0.0; k.len()],
-    };
+    let mut pencil = Pencil::new(&k, &m, &mass, &asm.col_ptr, &asm.row_idx);
     let mut f_shift = Factor::new(n, &asm.col_ptr, &asm.row_idx);
     let mut f_count = Factor::new(n, &asm.col_ptr, &asm.row_idx);
     // Stability: K_T itself must be positive definite.

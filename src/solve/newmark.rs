@@ -95,6 +95,74 @@ pub enum Damping {
     },
 }
 
+/// Where Rayleigh damping acts. The track's rail pads and ballast carry their own
+/// dashpots (Zhu et al. 2019, Table 1): a stiffness-proportional term on a 50 MN/m pad
+/// would add, with a1 ≈ 1e-3 s, tens of kN·s/m to its 10 kN·s/m — a damping ratio near 0.4
+/// at 100 Hz, in the band of the wheel–rail forces. So by default the Rayleigh matrices
+/// are assembled from the structure alone.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum DampingRegion {
+    /// Beams and cables that are not part of a laid track, and the lumped masses off the
+    /// track; springs keep their own dashpots only.
+    #[default]
+    Structure,
+    /// Every element and mass (springs and track included).
+    All,
+    /// The listed elements (their stiffness and mass) and the lumped masses at their nodes.
+    Elements(Vec<usize>),
+}
+
+impl DampingRegion {
+    /// Which elements and which nodes' lumped masses the Rayleigh matrices include.
+    pub(crate) fn members(&self, model: &Model) -> (Vec<bool>, Vec<bool>) {
+        let ne = model.elements.len();
+        let nn = model.nodes.len();
+        match self {
+            DampingRegion::All => (vec![true; ne], vec![true; nn]),
+            DampingRegion::Structure => {
+                let mut elem: Vec<bool> = model
+                    .elements
+                    .iter()
+                    .map(|e| !matches!(e, crate::model::ElementDef::Spring { .. }))
+                    .collect();
+                for &e in &model.track_elements {
+                    elem[e] = false;
+                }
+                let mut node = vec![true; nn];
+                for &n in &model.track_nodes {
+                    node[n] = false;
+                }
+                (elem, node)
+            }
+            DampingRegion::Elements(list) => {
+                let mut elem = vec![false; ne];
+                let mut node = vec![false; nn];
+                for &e in list {
+                    elem[e] = true;
+                    for n in model.elements[e].nodes() {
+                        node[n] = true;
+                    }
+                }
+                (elem, node)
+            }
+        }
+    }
+
+    fn check(&self, model: &Model) -> Result<()> {
+        if let DampingRegion::Elements(list) = self {
+            for &e in list {
+                if e >= model.elements.len() {
+                    return Err(Error::input(format!(
+                        "transient: damping 'on': unknown element id {e} (the model has {} elements)",
+                        model.elements.len()
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Damping {
     /// The Rayleigh coefficients `(a0, a1)`:
     /// `a0 = 2ζω₁ω₂/(ω₁+ω₂)`, `a1 = 2ζ/(ω₁+ω₂)` with `ω = 2πf`.
@@ -248,6 +316,8 @@ pub struct TransientOptions {
     pub alpha: f64,
     /// Rayleigh damping.
     pub damping: Damping,
+    /// Where the Rayleigh damping acts.
+    pub damping_on: DampingRegion,
     /// A moving set of axle loads.
     pub moving: Option<MovingLoad>,
     /// Time-dependent nodal loads.
@@ -278,6 +348,7 @@ impl Default for TransientOptions {
             gamma: 0.5,
             alpha: 0.0,
             damping: Damping::None,
+            damping_on: DampingRegion::Structure,
             moving: None,
             loads: Vec::new(),
             initial: Initial::default(),
@@ -344,6 +415,7 @@ impl TransientOptions {
             l.check(model, i)?;
         }
         self.damping.coefficients()?;
+        self.damping_on.check(model)?;
         Ok(())
     }
 }
@@ -558,9 +630,12 @@ impl<'m> Newmark<'m> {
         nm.asm.damping(model, &state, &mut nm.damp);
         let (a0, a1) = opts.damping.coefficients()?;
         if a0 != 0.0 || a1 != 0.0 {
+            let (elems, nodes) = opts.damping_on.members(model);
             nm.asm
-                .resisting(model, &state, &mut nm.fint, Some(&mut nm.kt));
-            for ((c, m), k) in nm.damp.iter_mut().zip(&nm.mass).zip(&nm.kt) {
+                .resisting_of(model, &state, &mut nm.fint, Some(&mut nm.kt), &elems);
+            // the region's mass, in the work matrix of K_eff (not yet in use)
+            nm.asm.mass_of(model, &state, &mut nm.keff, &elems, &nodes);
+            for ((c, m), k) in nm.damp.iter_mut().zip(&nm.keff).zip(&nm.kt) {
                 *c += a0 * m + a1 * k;
             }
         }
@@ -934,7 +1009,7 @@ impl<'m> Newmark<'m> {
 
     /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
     fn commit(&mut self, ts: &mut TransientState, t1: f64) {
-        commit_cables(self.model, &mut ts.state);
+        let _ = commit_cables(self.model, &mut ts.state);
         copy_state(&mut self.committed, &ts.state);
         self.vel0.copy_from_slice(&ts.vel);
         self.acc0.copy_from_slice(&ts.acc);

@@ -2,6 +2,7 @@
 //! state of the cable elements. Kept apart from the model and serialisable, so a run can be
 //! checkpointed and resumed.
 
+use super::assembly::NodeVec;
 use crate::model::element::cable::CableCommit;
 use crate::model::element::vec3::{exp_so3, mat_mul, IDENTITY, M3};
 use crate::model::{ElementDef, Model};
@@ -16,6 +17,11 @@ pub struct State {
     pub rot: Vec<M3<f64>>,
     /// Committed state of each element that has one (cable segments), by element id.
     pub cable: Vec<CableCommit>,
+    /// The external load (node space) this state is in equilibrium with: the constant load
+    /// pattern a further static analysis starts from (OpenSees' `loadConst`). Zero in the
+    /// undeformed state.
+    #[serde(default)]
+    pub applied: Vec<NodeVec>,
 }
 
 impl State {
@@ -42,6 +48,7 @@ impl State {
             u: vec![[0.0; 3]; n],
             rot: vec![IDENTITY; n],
             cable,
+            applied: vec![[0.0; 6]; n],
         }
     }
 
@@ -53,6 +60,7 @@ impl State {
         self.rot.extend_from_slice(&fresh.rot[self.rot.len()..]);
         self.cable
             .extend_from_slice(&fresh.cable[self.cable.len()..]);
+        self.applied.resize(self.u.len(), [0.0; 6]);
     }
 
     /// Chord as built and end-displacement difference of the element between `a` and `b`.

@@ -1,22 +1,51 @@
-//! Nonlinear statics: Newton–Raphson with load stepping.
+//! Nonlinear statics: Newton–Raphson with load or displacement control.
 //!
-//! The load (nodal loads and self-weight) is applied in `steps` equal increments of the
-//! load factor λ. Each increment iterates on the full tangent until both the residual and
-//! the displacement increment are small:
+//! # Load patterns
 //!
-//! * `‖r‖₂ ≤ tol_force · max(‖λ·F‖₂, ‖f_int‖₂)` (node-space norms, so prestress alone counts),
+//! A state carries the load it is in equilibrium with ([`State::applied`]): the constant
+//! pattern, held while a static analysis steps the live pattern — the model's load now
+//! (nodal loads and self-weight) minus the constant one — from factor 0 to 1:
+//! `F(λ) = F_const + λ·(F − F_const)`. A second statics with nothing changed has nothing to
+//! step; a load added after the dead-load state (or after `m.shape`) is applied on top of
+//! it in increments. From the undeformed state (nothing applied) the stays' initial forces
+//! P0 are ramped with the load (λ·P0), so that prestress and self-weight grow together
+//! along the equilibrium path; applying full prestress against a fraction of the weight
+//! would lift the deck and push stays into compression.
+//!
+//! # Control
+//!
+//! Under load control λ goes 0 → 1 in `steps` equal increments. Under displacement
+//! control ([`Control::Displacement`]) one DOF is driven to a value in `steps` equal
+//! increments and λ is an unknown (Batoz & Dhatt 1979): each iteration solves
+//! `K a = r` and `K b = F_live` with one factorisation and takes `δλ` so that the driven
+//! DOF lands on its target, `δu = a + δλ b`. That follows a path past a limit point —
+//! a column's post-buckled branch — where load control has no solution to step to.
+//!
+//! # Convergence and step control
+//!
+//! Each increment iterates on the full tangent until both the residual and the
+//! displacement increment are small:
+//!
+//! * `‖r‖₂ ≤ tol_force · max(‖F(λ)‖₂, ‖f_int‖₂)` (node-space norms, so prestress alone counts),
 //! * `max |Δu| ≤ tol_disp · L_ref` and `max |Δθ| ≤ tol_disp` (rotations in rad; `L_ref` is
 //!   the size of the model's bounding box).
 //!
-//! Starting from the undeformed state, the stays' initial forces P0 are ramped with the
-//! load (λ·P0), so that prestress and self-weight grow together along the equilibrium path;
-//! applying full prestress against a fraction of the weight would lift the deck and push
-//! stays into compression. From a deformed state (a second analysis) the cable forces are
-//! already in place and only the load is stepped.
-//!
 //! An increment that does not converge (iteration limit, growing or non-finite residual) is
-//! reverted to the last committed state and halved, up to `max_cuts` times. Converged
-//! increments are committed (the cables' updated-Lagrangian reference moves forward).
+//! reverted to the last committed state and halved, up to `max_cuts` times; after four
+//! converged increments in a row the increment doubles again, up to its initial size.
+//! Converged increments are committed (the cables' updated-Lagrangian reference moves
+//! forward).
+//!
+//! # Checks of the equilibrium reached
+//!
+//! * *Strain.* An axial strain beyond `max_strain` (default 5 %) in a beam or cable is an
+//!   error: no bridge material is elastic there, and such a state comes from a load or a
+//!   unit gone wrong.
+//! * *Stability.* The tangent at the equilibrium is factorised once more; negative pivots
+//!   mean an unstable equilibrium (a column on its straight branch past the Euler load) and
+//!   are an error naming their count and the most affected DOF, unless `allow_unstable`.
+//! * *Compression in cables.* A cable built with `slack: false` that ends in compression is
+//!   a warning of the report.
 
 use super::assembly::{Assembler, NodeVec};
 use super::linear::{Factor, FactorError};
@@ -27,10 +56,27 @@ use crate::model::element::vec3::{norm, sub};
 use crate::model::{ElementDef, Model};
 use crate::{Error, Result};
 
+/// What a static analysis drives from 0 to its end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Control {
+    /// The live load's factor λ, 0 → 1.
+    Load,
+    /// Direction `dof` (0–2: ux uy uz) of `node`, from its value now to `to` (m); the live
+    /// load's factor follows.
+    Displacement {
+        /// The driven node (it must own the direction: not fixed, not a rigid-link slave).
+        node: usize,
+        /// The driven translation, 0–2.
+        dof: usize,
+        /// Its value at the end (m, total displacement).
+        to: f64,
+    },
+}
+
 /// Options of a static analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StaticsOptions {
-    /// Number of equal load increments.
+    /// Number of equal increments.
     pub steps: usize,
     /// Newton iterations allowed per increment.
     pub max_iter: usize,
@@ -40,6 +86,12 @@ pub struct StaticsOptions {
     pub tol_disp: f64,
     /// How many times an increment may be halved.
     pub max_cuts: usize,
+    /// Load or displacement control.
+    pub control: Control,
+    /// Return an unstable equilibrium (negative pivots) instead of an error.
+    pub allow_unstable: bool,
+    /// Largest axial strain accepted in a beam or cable.
+    pub max_strain: f64,
 }
 
 impl Default for StaticsOptions {
@@ -50,14 +102,17 @@ impl Default for StaticsOptions {
             tol_force: 1e-9,
             tol_disp: 1e-9,
             max_cuts: 10,
+            control: Control::Load,
+            allow_unstable: false,
+            max_strain: 0.05,
         }
     }
 }
 
 /// What a static analysis did.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct StaticsReport {
-    /// Load increments completed (including those made by cutting).
+    /// Increments completed (including those made by cutting).
     pub steps: usize,
     /// Newton iterations in total.
     pub iterations: usize,
@@ -67,14 +122,15 @@ pub struct StaticsReport {
     pub cuts: usize,
     /// Final relative residual.
     pub residual: f64,
-}
-
-/// Why one increment failed.
-enum StepFailure {
-    /// Did not converge: (relative residual, worst equation).
-    Diverged(f64, usize),
-    /// Hard error (singular matrix, interrupt).
-    Fatal(Error),
+    /// The live load's factor at the end (1 under load control).
+    pub load_factor: f64,
+    /// Negative pivots of the tangent at the equilibrium reached (0: stable).
+    pub negative_pivots: usize,
+    /// The path of a displacement-controlled analysis: (λ, driven displacement) at the end
+    /// of every increment.
+    pub path: Vec<(f64, f64)>,
+    /// Warnings on the equilibrium reached (cables in compression).
+    pub warnings: Vec<String>,
 }
 
 /// The external load in node space: nodal loads plus self-weight (consistent beam loads,
@@ -129,10 +185,13 @@ pub fn model_size(model: &Model) -> f64 {
     norm(&sub(&hi, &lo)).max(1.0)
 }
 
-/// Move every cable segment's committed reference (force and elongation) to the current
-/// state. The modulus stays as it is: E for MECS segments, and for a one-element stay
-/// Ernst's modulus at its initial force (see `model::element::cable`).
-pub fn commit_cables(model: &Model, state: &mut State) {
+/// Move every cable segment's committed reference (elastic force and elongation) to the
+/// current state. The modulus stays as it is: E for MECS segments, and for a one-element
+/// stay Ernst's modulus at its initial force (see `model::element::cable`). Returns the
+/// most compressed segment that may carry compression (`slack: false`), if any is: (element
+/// id, force).
+pub fn commit_cables(model: &Model, state: &mut State) -> Option<(usize, f64)> {
+    let mut worst: Option<(usize, f64)> = None;
     for (id, e) in model.elements.iter().enumerate() {
         if let ElementDef::Cable {
             nodes: [a, b],
@@ -142,14 +201,60 @@ pub fn commit_cables(model: &Model, state: &mut State) {
             let (d0, du) = state.chord(model, *a, *b);
             let (_, elongation) = cable::length_and_elongation(&d0, &du);
             let p = model.stays[*stay].props(model.length(e));
-            let force = cable::basic_force(&p, &state.cable[id], elongation);
+            let force = cable::elastic_force(&p, &state.cable[id], elongation);
             state.cable[id] = cable::CableCommit {
                 force,
                 elongation,
                 modulus: state.cable[id].modulus,
             };
+            if !p.slack && force < worst.map_or(0.0, |w| w.1) {
+                worst = Some((id, force));
+            }
         }
     }
+    worst
+}
+
+/// The axial force of cable segment `e` at `state` (N, tension positive; 0 for an element
+/// that is not a cable segment).
+pub fn segment_force(model: &Model, state: &State, e: usize) -> f64 {
+    let ElementDef::Cable {
+        nodes: [a, b],
+        stay,
+    } = model.elements[e]
+    else {
+        return 0.0;
+    };
+    let (d0, du) = state.chord(model, a, b);
+    let p = model.stays[stay].props(model.length(&model.elements[e]));
+    let (_, el) = cable::length_and_elongation(&d0, &du);
+    cable::basic_force(&p, &state.cable[e], el)
+}
+
+/// Axial strain of the material of a beam or cable element: for a beam the chord's
+/// stretch (current length over length as built, minus one), for a cable segment its force
+/// over E·A (a slack cable hanging slack is not strained); 0 for a spring.
+pub fn axial_strain(model: &Model, state: &State, e: usize) -> f64 {
+    let el = &model.elements[e];
+    match el {
+        ElementDef::Spring { .. } => 0.0,
+        ElementDef::Cable { stay, .. } => {
+            let s = &model.stays[*stay];
+            segment_force(model, state, e) / (state.cable[e].modulus.max(s.e * 1e-12) * s.area)
+        }
+        ElementDef::Beam { nodes: [a, b], .. } => {
+            let (d0, du) = state.chord(model, *a, *b);
+            cable::length_and_elongation(&d0, &du).1 / model.length(el)
+        }
+    }
+}
+
+/// Why one increment failed.
+enum StepFailure {
+    /// Did not converge: (relative residual, worst equation).
+    Diverged(f64, usize),
+    /// Hard error (singular matrix, interrupt).
+    Fatal(Error),
 }
 
 /// A static solver bound to one model: pattern, factorisation and work vectors.
@@ -162,8 +267,18 @@ pub struct StaticSolver<'m> {
     values: Vec<f64>,
     fnode: Vec<NodeVec>,
     rnode: Vec<NodeVec>,
+    /// The model's load (node space): nodal loads and self-weight, plus what
+    /// [`StaticSolver::load_mut`] added.
     fext: Vec<NodeVec>,
+    /// The constant pattern of the analysis under way (the load the start state was in
+    /// equilibrium with) and the live pattern `fext − fconst` its factor multiplies.
+    fconst: Vec<NodeVec>,
+    flive: Vec<NodeVec>,
     r: Vec<f64>,
+    /// The live pattern in equation space, and two right-hand sides (`r` and the live
+    /// pattern) for a displacement-controlled iteration.
+    live: Vec<f64>,
+    rhs2: Vec<f64>,
     l_ref: f64,
 }
 
@@ -178,15 +293,20 @@ impl<'m> StaticSolver<'m> {
         }
         let factor = Factor::new(asm.neq(), &asm.col_ptr, &asm.row_idx);
         let n = model.nodes.len();
+        let neq = asm.neq();
         Ok(StaticSolver {
             model,
             values: vec![0.0; asm.nnz()],
-            r: vec![0.0; asm.neq()],
+            r: vec![0.0; neq],
+            live: vec![0.0; neq],
+            rhs2: vec![0.0; 2 * neq],
             asm,
             factor,
             fnode: vec![[0.0; 6]; n],
             rnode: vec![[0.0; 6]; n],
             fext: external_load(model),
+            fconst: vec![[0.0; 6]; n],
+            flive: vec![[0.0; 6]; n],
             l_ref: model_size(model),
         })
     }
@@ -204,17 +324,25 @@ impl<'m> StaticSolver<'m> {
         Error::Singular { node, dof }
     }
 
-    /// Residual `λF − f_int` in equation space (into `self.r`); returns (‖r‖, scale).
+    /// Residual `F_const + λ·F_live − f_int` in equation space (into `self.r`); returns
+    /// (‖r‖, scale).
     fn residual(&mut self, state: &State, lambda: f64, with_tangent: bool) -> (f64, f64) {
         let values = with_tangent.then_some(self.values.as_mut_slice());
         self.asm
             .resisting(self.model, state, &mut self.fnode, values);
         let mut fe2 = 0.0;
         let mut fi2 = 0.0;
-        for ((r, f), fe) in self.rnode.iter_mut().zip(&self.fnode).zip(&self.fext) {
+        for (((r, f), fc), fl) in self
+            .rnode
+            .iter_mut()
+            .zip(&self.fnode)
+            .zip(&self.fconst)
+            .zip(&self.flive)
+        {
             for d in 0..6 {
-                r[d] = lambda * fe[d] - f[d];
-                fe2 += (lambda * fe[d]).powi(2);
+                let fe = fc[d] + lambda * fl[d];
+                r[d] = fe - f[d];
+                fe2 += fe * fe;
                 fi2 += f[d] * f[d];
             }
         }
@@ -229,11 +357,14 @@ impl<'m> StaticSolver<'m> {
             .unwrap_or(0)
     }
 
-    /// Newton iterations at load factor `lambda` from `state`.
+    /// Newton iterations from `state` to the end of one increment: at load factor `lambda`
+    /// (load control), or with the driven equation `q` at `target` and `lambda` solved for
+    /// (displacement control).
     fn newton(
         &mut self,
         state: &mut State,
-        lambda: f64,
+        lambda: &mut f64,
+        driven: Option<(usize, f64)>,
         opts: &StaticsOptions,
         report: &mut StaticsReport,
     ) -> std::result::Result<(), StepFailure> {
@@ -243,7 +374,7 @@ impl<'m> StaticSolver<'m> {
             crate::interrupt::check().map_err(StepFailure::Fatal)?;
             // Once the increment is small the iteration is likely converged: check the
             // residual alone and assemble the tangent only if another iteration is needed.
-            let (rn, scale) = self.residual(state, lambda, !dx_ok);
+            let (rn, scale) = self.residual(state, *lambda, !dx_ok);
             let rel = rn / scale;
             if !rel.is_finite() {
                 return Err(StepFailure::Diverged(rel, self.worst_eq()));
@@ -253,7 +384,7 @@ impl<'m> StaticSolver<'m> {
                 return Ok(());
             }
             if dx_ok {
-                self.residual(state, lambda, true);
+                self.residual(state, *lambda, true);
             }
             let r0 = *first.get_or_insert(rel);
             if rel > 1e8 * r0.max(opts.tol_force) {
@@ -271,7 +402,26 @@ impl<'m> StaticSolver<'m> {
             }
             report.factorizations += 1;
             report.iterations += 1;
-            self.factor.solve_in_place(&mut self.r);
+            if let Some((q, target)) = driven {
+                // δu = a + δλ·b with K a = r, K b = F_live, and δλ putting u_q on target.
+                let n = self.r.len();
+                let (ra, rb) = self.rhs2.split_at_mut(n);
+                ra.copy_from_slice(&self.r);
+                rb.copy_from_slice(&self.live);
+                self.factor.solve_many_in_place(&mut self.rhs2, 2);
+                let (a, b) = self.rhs2.split_at(n);
+                let now = driven_value(&self.asm, state, q);
+                let dl = (target - now - a[q]) / b[q];
+                if !dl.is_finite() {
+                    return Err(StepFailure::Diverged(f64::INFINITY, q));
+                }
+                *lambda += dl;
+                for ((r, &x), &y) in self.r.iter_mut().zip(a).zip(b) {
+                    *r = x + dl * y;
+                }
+            } else {
+                self.factor.solve_in_place(&mut self.r);
+            }
             let (mut du, mut dth) = (0.0f64, 0.0f64);
             for (q, &(_, d)) in self.asm.dofs.eq_dof.iter().enumerate() {
                 if d < 3 {
@@ -286,7 +436,7 @@ impl<'m> StaticSolver<'m> {
             self.asm.update(state, &self.r);
             dx_ok = du <= opts.tol_disp * self.l_ref && dth <= opts.tol_disp;
         }
-        let (rn, scale) = self.residual(state, lambda, false);
+        let (rn, scale) = self.residual(state, *lambda, false);
         let rel = rn / scale;
         if rel <= opts.tol_force && dx_ok {
             return Ok(());
@@ -294,32 +444,97 @@ impl<'m> StaticSolver<'m> {
         Err(StepFailure::Diverged(rel, self.worst_eq()))
     }
 
-    /// Apply the full load in `opts.steps` increments from `state` (which is updated).
+    /// Step the live load (or the driven displacement) in `opts.steps` increments from
+    /// `state` (which is updated), then check the equilibrium reached.
     pub fn solve(&mut self, state: &mut State, opts: &StaticsOptions) -> Result<StaticsReport> {
         if opts.steps == 0 {
             return Err(Error::input("statics: 'steps' must be at least 1"));
         }
+        if opts.max_strain.is_nan() || opts.max_strain <= 0.0 {
+            return Err(Error::input(format!(
+                "statics: 'max_strain' must be > 0, got {}",
+                opts.max_strain
+            )));
+        }
+        state.extend_to(self.model);
         let mut report = StaticsReport::default();
         let ramp = self.is_undeformed(state);
+        self.fconst.copy_from_slice(&state.applied);
+        for ((l, f), c) in self.flive.iter_mut().zip(&self.fext).zip(&self.fconst) {
+            for d in 0..6 {
+                l[d] = f[d] - c[d];
+            }
+        }
+        let driven = match opts.control {
+            Control::Load => None,
+            Control::Displacement { node, dof, to } => {
+                self.model.check_node("statics: control", node)?;
+                if dof > 2 || !to.is_finite() {
+                    return Err(Error::input(format!(
+                        "statics: control: 'dof' must be ux, uy or uz and 'to' finite, got direction {dof} and {to}"
+                    )));
+                }
+                let q = self.asm.dofs.equation(node, dof).ok_or_else(|| {
+                    Error::input(format!(
+                        "statics: control: node {node} {} is fixed or tied to another node; drive a free direction",
+                        crate::model::DOF_NAMES[dof]
+                    ))
+                })?;
+                if ramp && self.model.stays.iter().any(|s| s.tension != 0.0) {
+                    return Err(Error::input(
+                        "statics: control: displacement control steps a live load from an equilibrium; solve the dead load (m.statics() or m.shape) first",
+                    ));
+                }
+                let mut fl = self.flive.clone();
+                self.asm.gather(state, &mut fl, &mut self.live);
+                if self.live.iter().all(|x| *x == 0.0) {
+                    return Err(Error::input(
+                        "statics: control: there is no live load to scale (add loads after the last statics)",
+                    ));
+                }
+                Some((q, driven_value(&self.asm, state, q), to))
+            }
+        };
         if ramp {
             self.scale_prestress(state, -1.0);
         }
         let mut committed = state.clone();
         let mut lambda = 0.0;
-        let mut dl = 1.0 / opts.steps as f64;
+        let mut lambda_committed = 0.0;
+        let mut s = 0.0;
+        // Nothing to step (a statics again, with no load added): one increment does.
+        let idle = !ramp && driven.is_none() && self.flive.iter().all(|f| *f == [0.0; 6]);
+        let ds0 = if idle { 1.0 } else { 1.0 / opts.steps as f64 };
+        let mut ds = ds0;
         let mut cuts_here = 0;
-        while lambda < 1.0 - 1e-12 {
-            let target = (lambda + dl).min(1.0);
-            if ramp {
-                self.scale_prestress(state, target - lambda);
+        let mut successes = 0;
+        while s < 1.0 - 1e-12 {
+            let target = (s + ds).min(1.0);
+            let goal = driven.map(|(q, from, to)| (q, from + target * (to - from)));
+            if goal.is_none() {
+                lambda = target;
             }
-            match self.newton(state, target, opts, &mut report) {
+            if ramp {
+                self.scale_prestress(state, target - s);
+            }
+            match self.newton(state, &mut lambda, goal, opts, &mut report) {
                 Ok(()) => {
                     commit_cables(self.model, state);
                     committed.clone_from(state);
-                    lambda = target;
+                    lambda_committed = lambda;
+                    s = target;
                     report.steps += 1;
+                    if let Some((q, _)) = goal {
+                        report
+                            .path
+                            .push((lambda, driven_value(&self.asm, state, q)));
+                    }
                     cuts_here = 0;
+                    successes += 1;
+                    if successes >= 4 && ds < ds0 {
+                        ds = (2.0 * ds).min(ds0);
+                        successes = 0;
+                    }
                 }
                 Err(StepFailure::Fatal(e)) => {
                     state.clone_from(&committed);
@@ -327,25 +542,110 @@ impl<'m> StaticSolver<'m> {
                 }
                 Err(StepFailure::Diverged(rel, worst)) => {
                     state.clone_from(&committed);
+                    lambda = lambda_committed;
                     if cuts_here >= opts.max_cuts {
                         let (node, dof) = self.asm.dofs.describe(worst);
+                        let what = match opts.control {
+                            Control::Load => format!("load factor {target:.4}"),
+                            Control::Displacement { .. } => {
+                                format!("increment to {:.4} of the driven displacement", target)
+                            }
+                        };
                         return Err(Error::NoConvergence(format!(
-                            "statics: load factor {target:.4} did not converge after {} step cuts: relative residual {rel:.3e}, worst DOF node {node} {dof}",
+                            "statics: {what} did not converge after {} step cuts: relative residual {rel:.3e}, worst DOF node {node} {dof}",
                             opts.max_cuts
                         )));
                     }
-                    dl /= 2.0;
+                    ds /= 2.0;
                     cuts_here += 1;
+                    successes = 0;
                     report.cuts += 1;
                 }
             }
         }
+        report.load_factor = lambda;
+        for ((a, c), l) in state.applied.iter_mut().zip(&self.fconst).zip(&self.flive) {
+            for d in 0..6 {
+                a[d] = c[d] + lambda * l[d];
+            }
+        }
+        self.check_equilibrium(state, opts, &mut report)?;
         Ok(report)
     }
 
-    /// Is `state` the undeformed state with every cable at its initial force?
+    /// The checks of the equilibrium reached: strains, stability, cables in compression.
+    fn check_equilibrium(
+        &mut self,
+        state: &State,
+        opts: &StaticsOptions,
+        report: &mut StaticsReport,
+    ) -> Result<()> {
+        let model = self.model;
+        let strained = (0..model.elements.len())
+            .map(|e| (e, axial_strain(model, state, e)))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+        if let Some((e, eps)) = strained {
+            if eps.abs() > opts.max_strain {
+                return Err(Error::Unstable(format!(
+                    "statics: element {e} ({}) reaches an axial strain of {eps:.3e}, beyond max_strain = {}: no bridge material is elastic there; check the loads and their units",
+                    model.elements[e].kind(),
+                    opts.max_strain
+                )));
+            }
+        }
+        self.residual(state, report.load_factor, true);
+        report.factorizations += 1;
+        match self.factor.factorize(&self.values) {
+            Ok(()) => {
+                report.negative_pivots = self.factor.negative_pivots;
+                if self.factor.negative_pivots > 0 && !opts.allow_unstable {
+                    let (node, dof) = self
+                        .asm
+                        .dofs
+                        .describe(self.factor.most_negative.unwrap_or(0));
+                    return Err(Error::Unstable(format!(
+                        "statics: the equilibrium reached is unstable: the tangent has {} negative pivots, the most negative at node {node} {dof} (a member or the structure buckles there); follow the path with control: #{{ node, dof, to }}, or pass allow_unstable: true to keep this state",
+                        self.factor.negative_pivots
+                    )));
+                }
+            }
+            Err(FactorError::Singular { eq }) if !opts.allow_unstable => {
+                let (node, dof) = self.asm.dofs.describe(eq);
+                return Err(Error::Unstable(format!(
+                    "statics: the tangent at the equilibrium reached is singular at node {node} {dof} (a neutral equilibrium: a critical load, or a node held only by slack cables); pass allow_unstable: true to keep this state"
+                )));
+            }
+            Err(_) => {}
+        }
+        let mut compressed: Vec<(usize, usize, f64)> = Vec::new();
+        for (si, stay) in model.stays.iter().enumerate() {
+            if stay.slack {
+                continue;
+            }
+            for (k, &e) in stay.elements.iter().enumerate() {
+                let p = segment_force(model, state, e);
+                if p < 0.0 {
+                    compressed.push((si, k, p));
+                }
+            }
+        }
+        if let Some(&(si, k, p)) = compressed.iter().min_by(|a, b| a.2.total_cmp(&b.2)) {
+            let more = match compressed.len() {
+                1 => String::new(),
+                n => format!(", the most of {n} compressed segments"),
+            };
+            report.warnings.push(format!(
+                "statics: cable {si} segment {k} carries compression ({p:.4e} N{more}): it was built with slack: false, so it acts as a strut where a real stay would hang slack"
+            ));
+        }
+        Ok(())
+    }
+
+    /// Is `state` the undeformed state, with nothing applied and every cable at its
+    /// initial force?
     fn is_undeformed(&self, state: &State) -> bool {
         state.u.iter().all(|u| *u == [0.0; 3])
+            && state.applied.iter().all(|f| *f == [0.0; 6])
             && self
                 .model
                 .elements
@@ -369,11 +669,15 @@ impl<'m> StaticSolver<'m> {
         }
     }
 
-    /// Reactions (node space) at `state` under the full load: `f_int − F` at every node;
-    /// nonzero only where the node is supported.
+    /// Reactions (node space) at `state`: `f_int − F` at every node, with `F` the load
+    /// the state is in equilibrium with; nonzero only where the node is supported.
     pub fn reactions(&mut self, state: &State) -> Vec<NodeVec> {
         self.asm.resisting(self.model, state, &mut self.fnode, None);
-        for (r, (f, fe)) in self.rnode.iter_mut().zip(self.fnode.iter().zip(&self.fext)) {
+        for (r, (f, fe)) in self
+            .rnode
+            .iter_mut()
+            .zip(self.fnode.iter().zip(&state.applied))
+        {
             for d in 0..6 {
                 r[d] = f[d] - fe[d];
             }
@@ -400,4 +704,10 @@ impl<'m> StaticSolver<'m> {
     pub fn model(&self) -> &Model {
         self.model
     }
+}
+
+/// The total displacement of the translation that equation `q` is (its node owns it).
+fn driven_value(asm: &Assembler, state: &State, q: usize) -> f64 {
+    let (node, d) = asm.dofs.eq_dof[q];
+    state.u[node][d]
 }

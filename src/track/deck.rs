@@ -274,16 +274,19 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
             let rail = model.add_node([x, y, z + spec.height])?;
             let sleeper = model.add_node([x, y, z + 0.5 * spec.height])?;
             model.add_mass(sleeper, spec.sleeper_mass)?;
-            model.add_spring(rail, sleeper, spec.pad.k, spec.pad.c)?;
+            let pad = model.add_spring(rail, sleeper, spec.pad.k, spec.pad.c)?;
             let base = model.add_node([x, y, z])?;
             match deck {
                 Some(d) => model.add_rigid(d, base)?,
                 None => model.fix(base, "all")?,
             }
-            model.add_spring(sleeper, base, spec.ballast.k, spec.ballast.c)?;
+            let ballast = model.add_spring(sleeper, base, spec.ballast.k, spec.ballast.c)?;
+            model.track_elements.extend([pad, ballast]);
+            model.track_nodes.extend([rail, sleeper]);
             if let Some(&prev) = track.rail_nodes[side].last() {
                 let e = model.add_beam(prev, rail, mat, sec, Some([0.0, 0.0, 1.0]))?;
                 track.rail_elements[side].push(e);
+                model.track_elements.push(e);
             }
             track.rail_nodes[side].push(rail);
             track.sleepers[side].push(sleeper);

@@ -33,11 +33,12 @@ pub struct CableProps {
     pub slack: bool,
 }
 
-/// The committed state of a cable element: its force, elongation, and the modulus in force
-/// for the next increment (E, or Ernst's modulus for a one-element stay).
+/// The committed state of a cable element: its elastic force (negative while a slack cable
+/// hangs slack; see [`elastic_force`]), elongation, and the modulus in force for the next
+/// increment (E, or Ernst's modulus for a one-element stay).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CableCommit {
-    /// Committed basic force P_c (N, tension positive).
+    /// Committed elastic force P_c (N, tension positive).
     pub force: f64,
     /// Committed elongation L_c − L0 (m).
     pub elongation: f64,
@@ -53,9 +54,18 @@ pub fn length_and_elongation(d0: &V3<f64>, du: &V3<f64>) -> (f64, f64) {
     (l, (2.0 * dot(d0, du) + dot(du, du)) / (l + l0))
 }
 
-/// The basic force at elongation `e = L − L0` from the committed state.
+/// The elastic force `P_c + (E·A/L0)(e − e_c)` at elongation `e = L − L0`: the force the
+/// cable would carry if it could take compression. A slack cable's commit keeps this value
+/// (negative while slack), not the clamped one, so that the stress-free length is not lost
+/// while the cable hangs slack: reloaded, it picks up tension where it left it.
+pub fn elastic_force(p: &CableProps, c: &CableCommit, e: f64) -> f64 {
+    c.force + c.modulus * p.area / p.l0 * (e - c.elongation)
+}
+
+/// The basic force at elongation `e = L − L0` from the committed state: the elastic force,
+/// or none while a slack cable would be compressed.
 pub fn basic_force(p: &CableProps, c: &CableCommit, e: f64) -> f64 {
-    let f = c.force + c.modulus * p.area / p.l0 * (e - c.elongation);
+    let f = elastic_force(p, c, e);
     if p.slack && f < 0.0 {
         0.0
     } else {

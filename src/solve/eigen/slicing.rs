@@ -77,11 +77,50 @@ pub struct Pencil<'a> {
     pub mass: &'a SymCsc,
     /// Scratch for the shifted values.
     pub buf: Vec<f64>,
+    /// |K_qq| and |M_qq| of every equation, and the pivot scale `|K_qq| + |σ M_qq|`.
+    kd: Vec<f64>,
+    md: Vec<f64>,
+    scale: Vec<f64>,
 }
 
-impl Pencil<'_> {
-    /// Factorise `K − σM` into `f`, nudging σ upwards a little if it falls on an eigenvalue
-    /// (a vanishing pivot). Returns the σ used and its Sturm count `N(σ)`.
+/// A pivot below this fraction of its scale passes, but the count is confirmed at a second
+/// shift: the pivots' signs are not to be trusted that close to round-off.
+const CONFIRM_PIVOT: f64 = 1e-8;
+
+impl<'a> Pencil<'a> {
+    /// The pencil of `k` and `m`, stored as upper triangles of the CSC pattern `col_ptr`,
+    /// `row_idx`.
+    pub fn new(
+        k: &'a [f64],
+        m: &'a [f64],
+        mass: &'a SymCsc,
+        col_ptr: &[usize],
+        row_idx: &[usize],
+    ) -> Self {
+        let n = col_ptr.len() - 1;
+        let diag = |v: &[f64], q: usize| {
+            let e = col_ptr[q + 1];
+            match row_idx[col_ptr[q]..e].last() {
+                Some(&r) if r == q => v[e - 1].abs(),
+                _ => 0.0,
+            }
+        };
+        Pencil {
+            k,
+            m,
+            mass,
+            buf: vec![0.0; k.len()],
+            kd: (0..n).map(|q| diag(k, q)).collect(),
+            md: (0..n).map(|q| diag(m, q)).collect(),
+            scale: vec![0.0; n],
+        }
+    }
+
+    /// Factorise `K − σM` into `f` and count its negative pivots. The pivots are judged
+    /// against `|K_qq| + |σ M_qq|`, which cannot vanish as the shifted diagonal can; a
+    /// vanishing pivot (σ on an eigenvalue) nudges σ upwards a little, and a small one has
+    /// its count confirmed by a second shift just above. Returns the σ used and its Sturm
+    /// count `N(σ)`.
     pub fn factor_at(
         &mut self,
         f: &mut Factor,
@@ -89,26 +128,48 @@ impl Pencil<'_> {
         report: &mut SliceReport,
     ) -> Result<(f64, usize)> {
         let t0 = Instant::now();
-        for attempt in 0..6 {
+        let mut result = None;
+        for attempt in 0..8 {
             let s = sigma * (1.0 + 1e-7 * attempt as f64);
-            for ((b, k), m) in self.buf.iter_mut().zip(self.k).zip(self.m) {
-                *b = k - s * m;
+            let Some(count) = self.count_at(f, s, report) else {
+                if sigma == 0.0 {
+                    break;
+                }
+                continue;
+            };
+            if f.smallest_pivot > CONFIRM_PIVOT || sigma == 0.0 {
+                result = Some((s, count));
+                break;
             }
-            report.factorizations += 1;
-            let ok = f.factorize(&self.buf).is_ok();
-            if ok {
-                report.factor_seconds += t0.elapsed().as_secs_f64();
-                return Ok((s, f.negative_pivots));
-            }
-            if sigma == 0.0 {
+            let check = self.count_at(f, s * (1.0 + 1e-9), report);
+            if check == Some(count) {
+                // leave `f` holding the factorisation at s, as the caller expects
+                self.count_at(f, s, report);
+                result = Some((s, count));
                 break;
             }
         }
         report.factor_seconds += t0.elapsed().as_secs_f64();
-        Err(Error::NoConvergence(format!(
-            "modal: K − σM stays singular near {:.6} Hz (σ = {sigma:.6e}); try another shift",
-            sigma.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
-        )))
+        result.ok_or_else(|| {
+            Error::NoConvergence(format!(
+                "modal: K − σM stays singular near {:.6} Hz (σ = {sigma:.6e}); try another shift",
+                sigma.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+            ))
+        })
+    }
+
+    /// The negative pivots of `K − sM`, or `None` if a pivot vanishes.
+    fn count_at(&mut self, f: &mut Factor, s: f64, report: &mut SliceReport) -> Option<usize> {
+        for ((b, k), m) in self.buf.iter_mut().zip(self.k).zip(self.m) {
+            *b = k - s * m;
+        }
+        for ((c, k), m) in self.scale.iter_mut().zip(&self.kd).zip(&self.md) {
+            *c = k + s.abs() * m;
+        }
+        report.factorizations += 1;
+        f.factorize_scaled(&self.buf, Some(&self.scale))
+            .ok()
+            .map(|()| f.negative_pivots)
     }
 }
 
@@ -421,12 +482,7 @@ mod tests {
         m[7] = 0.0;
         let (cp, ri, kv, mv) = diagonal(&k, &m);
         let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
-        let mut pencil = Pencil {
-            k: &kv,
-            m: &mv,
-            mass: &mass,
-            buf: vec![0.0; n],
-        };
+        let mut pencil = Pencil::new(&kv, &mv, &mass, &cp, &ri);
         let mut f1 = Factor::new(n, &cp, &ri);
         let mut f2 = Factor::new(n, &cp, &ri);
         let opts = SliceOptions {
@@ -473,12 +529,7 @@ mod tests {
         let m = vec![1.0; n];
         let (cp, ri, kv, mv) = diagonal(&k, &m);
         let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
-        let mut pencil = Pencil {
-            k: &kv,
-            m: &mv,
-            mass: &mass,
-            buf: vec![0.0; n],
-        };
+        let mut pencil = Pencil::new(&kv, &mv, &mass, &cp, &ri);
         let mut f1 = Factor::new(n, &cp, &ri);
         let mut f2 = Factor::new(n, &cp, &ri);
         let opts = SliceOptions {
@@ -498,6 +549,60 @@ mod tests {
         }
         assert!(e.lambda.len() >= 6);
         assert!(r.windows + r.restarts >= 3, "{r:?}");
+    }
+
+    /// Requirement: a shift whose shifted diagonal cancels to round-off gets the right
+    /// Sturm count. The 2×2 pencil K = [[2, c], [c, 1]], M = diag(0, m) at a σ where σm
+    /// rounds down to just below 1: the computed diagonal 1 − fl(σm) is larger than the
+    /// exact 1 − σm, and c²/2 is put between the two, so the exact second pivot
+    /// `1 − σm − c²/2` is negative (N(σ) = 1) while the computed one is positive. Judged
+    /// against its own diagonal (one ulp) that pivot looks sound and the count is 0;
+    /// judged against |K_qq| + |σM_qq| it is round-off, and σ is moved off it.
+    #[test]
+    fn a_pivot_lost_in_round_off_does_not_decide_the_count() {
+        let m2 = 1.0 / 3.0;
+        // Search the ulps about 1/m for a σ whose product rounds the wrong way.
+        let mut sigma = 3.0f64;
+        let mut found = None;
+        for _ in 0..200 {
+            let exact = (-sigma).mul_add(m2, 1.0); // 1 − σm, rounded once
+            let computed = 1.0 - sigma * m2;
+            if exact > 0.0 && computed > exact * (1.0 + 1e-3) {
+                found = Some((sigma, exact, computed));
+                break;
+            }
+            sigma = f64::from_bits(sigma.to_bits() - 1);
+        }
+        let (sigma, exact, computed) = found.expect("a σ whose product rounds up");
+        let c = (2.0 * 0.5 * (exact + computed)).sqrt();
+        // upper CSC of [[2, c], [c, 1]] and diag(0, m)
+        let (cp, ri) = (vec![0, 1, 3], vec![0, 0, 1]);
+        let (kv, mv) = (vec![2.0, c, 1.0], vec![0.0, 0.0, m2]);
+        let mass = SymCsc::from_upper(2, &cp, &ri, &mv);
+        let mut pencil = Pencil::new(&kv, &mv, &mass, &cp, &ri);
+        let mut f = Factor::new(2, &cp, &ri);
+        let mut report = SliceReport::default();
+        let (s, count) = pencil.factor_at(&mut f, sigma, &mut report).unwrap();
+        // The one finite eigenvalue: det(K − λM) = 2(1 − λm) − c² = 0.
+        let lambda = (1.0 - c * c / 2.0) / m2;
+        let expect = if s == sigma {
+            1
+        } else {
+            usize::from(s > lambda)
+        };
+        assert!(
+            (s - lambda).abs() > 1e-12 * lambda || s == sigma,
+            "σ {s} too close to λ {lambda} to judge"
+        );
+        assert_eq!(count, expect, "σ = {s}, λ = {lambda}");
+        // The old test, against the shifted diagonal itself, accepts the wrong count.
+        let mut shifted = kv.clone();
+        shifted[2] -= sigma * m2;
+        f.factorize(&shifted).unwrap();
+        assert_eq!(
+            f.negative_pivots, 0,
+            "the round-off pivot passes its own scale"
+        );
     }
 
     fn dot(a: &[f64], b: &[f64]) -> f64 {

@@ -1,0 +1,465 @@
+//! Requirements of the nonlinear solution core: statics that restart from wherever the
+//! model is, elements that commit and revert their own state, equilibria that are checked
+//! for stability, damping that is applied only where it is asked for, and a Sturm count
+//! that does not trust a vanishing pivot. Every reference is computed here from its formula.
+
+use stayrail::model::cable::StaySpec;
+use stayrail::model::{Material, Model, Section};
+use stayrail::script::{create_engine, ScriptEnv};
+use stayrail::solve::newmark::{Damping, DampingRegion, Newmark, TransientOptions};
+use stayrail::solve::statics::{Control, StaticSolver, StaticsOptions};
+use stayrail::solve::State;
+use std::sync::{Arc, Mutex};
+
+fn out_dir(tag: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("stayrail-core-{tag}-{}", std::process::id()))
+}
+
+/// Run a script; returns what it printed, or its error message.
+fn run(tag: &str, src: &str) -> Result<String, String> {
+    let (mut engine, _) = create_engine(ScriptEnv::new(out_dir(tag), None));
+    let printed = Arc::new(Mutex::new(Vec::<String>::new()));
+    let sink = printed.clone();
+    engine.on_print(move |s| sink.lock().unwrap().push(s.to_string()));
+    engine.run(src).map_err(|e| e.to_string())?;
+    let out = printed.lock().unwrap().join("\n");
+    Ok(out)
+}
+
+fn statics(m: &Model, st: &mut State, opts: &StaticsOptions) -> stayrail::Result<f64> {
+    let mut s = StaticSolver::new(m)?;
+    let rep = s.solve(st, opts)?;
+    Ok(rep.load_factor)
+}
+
+fn steps(n: usize) -> StaticsOptions {
+    StaticsOptions {
+        steps: n,
+        ..Default::default()
+    }
+}
+
+/// Requirement: after the zero-displacement shape of the quickstart bridge, a second
+/// statics with nothing changed converges at once and leaves the state as it was (to
+/// 1e-10 m), and a 1 MN midspan load applied in ten increments gives the same state as in
+/// one (the live load is stepped from the dead-load state, not the dead load re-ramped).
+#[test]
+fn statics_restarts_from_the_shape() {
+    let src = r#"
+import "bridges" as bridges;
+let b = bridges::cable_stayed(#{ span: 200.0, stays: 10, segments: 10 });
+let m = b.model;
+m.shape(#{ nodes: b.anchors, cables: b.stays, tol: 1e-4 });
+let before = [];
+for n in b.deck { before.push(m.disp(n)[2]); }
+let st = m.statics();
+let worst = 0.0;
+for i in 0..b.deck.len() { worst = max(worst, abs(m.disp(b.deck[i])[2] - before[i])); }
+print(`again ${worst} ${st.iterations()}`);
+m.load(b.mid[0], [0, 0, -1e6, 0, 0, 0]);
+m.statics(#{ steps: 10 });
+let ten = m.disp(b.mid[0])[2];
+print(`ten ${ten - before[b.deck.index_of(b.mid[0])]}`);
+"#;
+    let out = run("restart", src).expect("statics after the shape converges");
+    let again: Vec<f64> = out
+        .lines()
+        .find(|l| l.starts_with("again"))
+        .unwrap()
+        .split_whitespace()
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(
+        again[0] <= 1e-10,
+        "the second statics moved the deck {} m",
+        again[0]
+    );
+    assert!(
+        again[1] <= 2.0,
+        "{} iterations for a statics with nothing to do",
+        again[1]
+    );
+    let ten: f64 = out
+        .lines()
+        .find(|l| l.starts_with("ten"))
+        .unwrap()
+        .split_whitespace()
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(ten < -1e-3, "1 MN at midspan moved it by {ten} m");
+}
+
+/// The quickstart-like check at the library level: a stayed cantilever under self-weight,
+/// then a tip load in 10 and in 1 increments; both give the same state to 1e-9 m.
+#[test]
+fn live_load_in_increments_from_the_dead_load_state() {
+    let m = stayed_cantilever();
+    let mut dead = State::undeformed(&m);
+    statics(&m, &mut dead, &steps(4)).unwrap();
+    let again = {
+        let mut st = dead.clone();
+        statics(&m, &mut st, &steps(10)).expect("a second statics converges");
+        st
+    };
+    for (a, b) in again.u.iter().zip(&dead.u) {
+        for d in 0..3 {
+            assert!((a[d] - b[d]).abs() <= 1e-10, "{a:?} vs {b:?}");
+        }
+    }
+    let mut ml = m.clone();
+    ml.add_load(1, [0.0, 0.0, -2e5, 0.0, 0.0, 0.0]).unwrap();
+    let mut ten = dead.clone();
+    statics(&ml, &mut ten, &steps(10)).expect("ten increments converge");
+    let mut one = dead.clone();
+    statics(&ml, &mut one, &steps(1)).expect("one increment converges");
+    let tip = |s: &State| s.u[1][2];
+    assert!(
+        (tip(&ten) - tip(&one)).abs() <= 1e-9,
+        "{} vs {}",
+        tip(&ten),
+        tip(&one)
+    );
+    assert!(tip(&ten) - tip(&dead) < -1e-3);
+}
+
+/// A 30 m deck beam from a fixed tower foot, held by one 6-segment stay from a 20 m tower.
+fn stayed_cantilever() -> Model {
+    let mut m = Model::new();
+    let steel = m
+        .add_material(Material {
+            e: 2e11,
+            nu: 0.3,
+            rho: 7850.0,
+        })
+        .unwrap();
+    let s = m
+        .add_section(Section {
+            a: 0.05,
+            iy: 0.002,
+            iz: 0.01,
+            j: 0.003,
+            ip: 0.012,
+            extra_mass: 2000.0,
+        })
+        .unwrap();
+    let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = m.add_node([30.0, 0.0, 0.0]).unwrap();
+    let t = m.add_node([0.0, 0.0, 20.0]).unwrap();
+    m.fix(a, "all").unwrap();
+    m.fix(t, "all").unwrap();
+    m.add_beam(a, b, steel, s, None).unwrap();
+    m.add_stay(
+        t,
+        b,
+        StaySpec {
+            e: 1.95e11,
+            area: 0.003,
+            rho: 7850.0,
+            tension: 6e5,
+            segments: 6,
+            slack: true,
+        },
+    )
+    .unwrap();
+    m.set_gravity(9.81).unwrap();
+    m
+}
+
+/// A node held by a 100 kN/m spring and a tension-only cable (P0 = 1 kN, EA/L0 = 1 MN/m)
+/// along x, with 1 kN of load balancing P0 at u = 0.
+fn cable_and_spring() -> Model {
+    let mut m = Model::new();
+    let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = m.add_node([1.0, 0.0, 0.0]).unwrap();
+    let g = m.add_node([2.0, 0.0, 0.0]).unwrap();
+    m.fix(a, "all").unwrap();
+    m.fix(g, "all").unwrap();
+    m.fix(b, "y z").unwrap();
+    m.add_stay(
+        a,
+        b,
+        StaySpec {
+            e: 1e10,
+            area: 1e-4,
+            rho: 0.0,
+            tension: 1e3,
+            segments: 1,
+            slack: true,
+        },
+    )
+    .unwrap();
+    m.add_spring(b, g, [1e5, 0.0, 0.0], [0.0; 3]).unwrap();
+    m.add_load(b, [1e3, 0.0, 0.0, 0.0, 0.0, 0.0]).unwrap();
+    m
+}
+
+fn cable_force(m: &Model, st: &State) -> f64 {
+    let e = m.stays[0].elements[0];
+    stayrail::solve::statics::segment_force(m, st, e)
+}
+
+/// Requirement: a slack cable pushed slack and unloaded again returns to its stress-free
+/// state: u = 0 and P = P0 = 1 kN exactly (to 1e-9 m and 1e-6 N); while slack it carries
+/// nothing and the spring alone holds the node (u = −3000 N / 100 kN/m = −30 mm).
+#[test]
+fn slack_cable_returns_to_its_initial_force() {
+    let mut m = cable_and_spring();
+    let mut st = State::undeformed(&m);
+    statics(&m, &mut st, &steps(1)).unwrap();
+    assert!(st.u[1][0].abs() <= 1e-12, "{}", st.u[1][0]);
+    m.load[1][0] -= 4e3;
+    statics(&m, &mut st, &steps(10)).unwrap();
+    let slack_u = -3e3 / 1e5;
+    assert!((st.u[1][0] - slack_u).abs() <= 1e-9, "{}", st.u[1][0]);
+    assert_eq!(cable_force(&m, &st), 0.0);
+    m.load[1][0] += 4e3;
+    statics(&m, &mut st, &steps(10)).unwrap();
+    assert!(st.u[1][0].abs() <= 1e-9, "ends at u = {} m", st.u[1][0]);
+    let p = cable_force(&m, &st);
+    assert!((p - 1e3).abs() <= 1e-6, "ends at P = {p} N");
+}
+
+/// A cantilever column of length `l` along z, clamped at z = 0, in `n` beams; EA is 1e6
+/// times EI/L², so that it is inextensible for the elastica.
+fn column(l: f64, n: usize) -> (Model, usize) {
+    let mut m = Model::new();
+    let mat = m
+        .add_material(Material {
+            e: 1e9,
+            nu: 0.3,
+            rho: 0.0,
+        })
+        .unwrap();
+    let sec = m
+        .add_section(Section {
+            a: 1.0,
+            iy: 1e-4,
+            iz: 1e-4,
+            j: 2e-4,
+            ip: 2e-4,
+            extra_mass: 0.0,
+        })
+        .unwrap();
+    let mut prev = m.add_node([0.0, 0.0, 0.0]).unwrap();
+    m.fix(prev, "all").unwrap();
+    for k in 1..=n {
+        let next = m.add_node([0.0, 0.0, l * k as f64 / n as f64]).unwrap();
+        m.add_beam(prev, next, mat, sec, Some([1.0, 0.0, 0.0]))
+            .unwrap();
+        prev = next;
+    }
+    (m, prev)
+}
+
+/// Complete elliptic integrals K(k) and E(k) by the arithmetic–geometric mean
+/// (Abramowitz & Stegun 17.6).
+fn elliptic(k: f64) -> (f64, f64) {
+    let (mut a, mut b) = (1.0f64, (1.0 - k * k).sqrt());
+    let mut c = k;
+    let mut sum = 0.5 * c * c;
+    let mut pow = 0.5;
+    while c.abs() > 1e-16 {
+        let an = 0.5 * (a + b);
+        c = 0.5 * (a - b);
+        b = (a * b).sqrt();
+        a = an;
+        pow *= 2.0;
+        sum += pow * c * c;
+    }
+    let kk = std::f64::consts::PI / (2.0 * a);
+    (kk, kk * (1.0 - sum))
+}
+
+/// Requirement: under displacement control of its tip deflection, a column past its Euler
+/// load follows the elastica's post-buckled branch (Timoshenko & Gere, §2.7): with
+/// k = sin(α/2), α the tip rotation, the tip deflection is δ/L = 2k/K(k), the load
+/// P/P_cr = 4K(k)²/π² and the tip drop (L − z_tip)/L = 2 − 2E(k)/K(k). Checked to 1 %.
+#[test]
+fn post_buckled_column_follows_the_elastica() {
+    let l = 5.0;
+    let (mut m, tip) = column(l, 24);
+    let ei = 1e9 * 1e-4;
+    let pcr = std::f64::consts::PI.powi(2) * ei / (4.0 * l * l);
+    // The reference load: P_cr down, and a lateral nudge to choose the branch.
+    m.add_load(tip, [1e-4 * pcr, 0.0, -pcr, 0.0, 0.0, 0.0])
+        .unwrap();
+    for &alpha_deg in &[30.0f64, 60.0, 90.0] {
+        let kk = (alpha_deg.to_radians() / 2.0).sin();
+        let (ek, ee) = elliptic(kk);
+        let delta = 2.0 * kk / ek * l;
+        let mut st = State::undeformed(&m);
+        let lam = statics(
+            &m,
+            &mut st,
+            &StaticsOptions {
+                steps: 40,
+                control: Control::Displacement {
+                    node: tip,
+                    dof: 0,
+                    to: delta,
+                },
+                ..Default::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("α = {alpha_deg}°: {e}"));
+        let p_ref = 4.0 * ek * ek / std::f64::consts::PI.powi(2);
+        assert!(
+            (lam - p_ref).abs() <= 0.01 * p_ref,
+            "α = {alpha_deg}°: P/P_cr = {lam}, elastica {p_ref}"
+        );
+        let drop = -st.u[tip][2] / l;
+        let drop_ref = 2.0 - 2.0 * ee / ek;
+        assert!(
+            (drop - drop_ref).abs() <= 0.01 * drop_ref,
+            "α = {alpha_deg}°: drop {drop}, elastica {drop_ref}"
+        );
+    }
+}
+
+/// Requirement: under load control, a straight column at 1.5 × its Euler load is an
+/// unstable equilibrium: statics says so (negative pivots, their count, the DOF), and
+/// returns it only with `allow_unstable`.
+#[test]
+fn load_control_past_the_euler_load_reports_the_instability() {
+    let l = 5.0;
+    let (mut m, tip) = column(l, 10);
+    let pcr = std::f64::consts::PI.powi(2) * 1e5 / (4.0 * l * l);
+    m.add_load(tip, [0.0, 0.0, -1.5 * pcr, 0.0, 0.0, 0.0])
+        .unwrap();
+    let mut st = State::undeformed(&m);
+    let e = statics(&m, &mut st, &steps(4)).expect_err("the straight column is unstable");
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(
+            "statics: the equilibrium reached is unstable: the tangent has 2 negative pivots"
+        ),
+        "{msg}"
+    );
+    assert!(msg.contains("allow_unstable"), "{msg}");
+    let mut st = State::undeformed(&m);
+    let opts = StaticsOptions {
+        steps: 4,
+        allow_unstable: true,
+        ..Default::default()
+    };
+    statics(&m, &mut st, &opts).expect("allowed");
+    assert!(st.u[tip][0].abs() < 1e-9, "the straight branch");
+}
+
+/// Requirement: a load that strains a member beyond anything elastic (a 1e15 N pull on a
+/// 0.01 m² bar: strain 5e5) is an error naming the element and its strain, not a result.
+#[test]
+fn absurd_strain_is_an_error() {
+    let (mut m, tip) = column(5.0, 2);
+    m.add_load(tip, [0.0, 0.0, 1e15, 0.0, 0.0, 0.0]).unwrap();
+    let mut st = State::undeformed(&m);
+    let msg = statics(&m, &mut st, &steps(1)).unwrap_err().to_string();
+    assert!(
+        msg.starts_with("statics: element ") && msg.contains("axial strain"),
+        "{msg}"
+    );
+}
+
+/// Requirement: a cable that may carry compression (`slack: false`) says so when it does;
+/// and cables are tension-only unless asked otherwise.
+#[test]
+fn cable_compression_is_a_warning_and_slack_is_the_default() {
+    let src = r#"
+let m = model();
+let a = m.node(0, 0, 10);
+let b = m.node(0, 0, 0);
+m.fix(a, "all");
+m.fix(b, "x y");
+let c = m.cable(a, b, #{ e: 2e11, area: 1e-3, tension: 1e3, segments: 1, slack: false });
+m.spring(b, m.node(0, 0, -1), #{ kx: 1, ky: 1, kz: 1e6 });
+m.fix(2, "all");
+m.load(b, [0, 0, 1e6, 0, 0, 0]);
+let st = m.statics();
+print(`P ${m.tension(c)[0]}`);
+print(`warnings ${st.warnings()}`);
+"#;
+    let out = run("compress", src).unwrap();
+    assert!(
+        out.contains("warnings [\"statics: cable 0 segment 0 carries compression"),
+        "{out}"
+    );
+    let slack = src.replace(", slack: false", "");
+    let out = run("compress-default", &slack).unwrap();
+    assert!(out.contains("P 0.0"), "{out}");
+    assert!(out.contains("warnings []"), "{out}");
+}
+
+/// Requirement: Rayleigh damping acts on the structure only by default: a rail pad keeps
+/// the dashpot it was given, and `on: "all"` puts a1·k on it as well.
+#[test]
+fn rayleigh_damping_leaves_the_track_springs_alone() {
+    let mut m = Model::new();
+    let mat = m
+        .add_material(Material {
+            e: 2e11,
+            nu: 0.3,
+            rho: 7850.0,
+        })
+        .unwrap();
+    let sec = m
+        .add_section(Section {
+            a: 0.01,
+            iy: 1e-4,
+            iz: 1e-4,
+            j: 2e-4,
+            ip: 2e-4,
+            extra_mass: 0.0,
+        })
+        .unwrap();
+    let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = m.add_node([4.0, 0.0, 0.0]).unwrap();
+    let c = m.add_node([4.0, 0.0, 0.2]).unwrap();
+    m.fix(a, "all").unwrap();
+    m.add_beam(a, b, mat, sec, None).unwrap();
+    m.fix(c, "x y").unwrap();
+    m.add_mass(c, 100.0).unwrap();
+    let (kz, cz) = (5e7, 1e4);
+    m.add_spring(b, c, [0.0, 0.0, kz], [0.0, 0.0, cz]).unwrap();
+    let st = State::undeformed(&m);
+    let damping = Damping::Ratio {
+        zeta: 0.02,
+        f1: 0.3,
+        f2: 5.0,
+    };
+    let (_, a1) = damping.coefficients().unwrap();
+    let entry = |on: DampingRegion| {
+        let opts = TransientOptions {
+            dt: 1e-3,
+            duration: 1e-3,
+            damping,
+            damping_on: on,
+            ..Default::default()
+        };
+        let (nm, _) = Newmark::new(&m, &st, &opts).unwrap();
+        let (qb, qc) = (
+            nm.asm.dofs.equation(b, 2).unwrap(),
+            nm.asm.dofs.equation(c, 2).unwrap(),
+        );
+        let (lo, hi) = (qb.min(qc), qb.max(qc));
+        let col = nm.asm.col_ptr[hi]..nm.asm.col_ptr[hi + 1];
+        let k = nm.asm.row_idx[col.clone()]
+            .iter()
+            .position(|&r| r == lo)
+            .unwrap();
+        nm.damping_matrix()[col.start + k]
+    };
+    let structure = entry(DampingRegion::Structure);
+    assert!(
+        (structure + cz).abs() <= 1e-9 * cz,
+        "pad dashpot {structure}, given {cz}"
+    );
+    let all = entry(DampingRegion::All);
+    assert!(
+        (all + cz + a1 * kz).abs() <= 1e-9 * (cz + a1 * kz),
+        "{all} vs {}",
+        -(cz + a1 * kz)
+    );
+}
