@@ -230,6 +230,7 @@ fn run_case(
         tol_rail: s.tol.1,
         record_every: 1,
         strict: false,
+        accept_stalls: false,
     };
     let rails = Rails::of_track(s.track);
     let mut state = s.selfweight.clone();

@@ -258,7 +258,8 @@ fn passage_errors_name_the_step_the_wheel_and_the_option() {
     let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
            b.m.passage(tr, #{ track: b.t, speed: 50.0, max_iter: 2, start: 40.0 });"#);
     assert!(
-        e.contains("coupled step 1 (t = 0.001000 s) did not converge in 2 iterations")
+        e.contains("coupled step 1 (t = 0.000125 s) did not converge in 2 iterations")
+            && e.contains("with the step cut 3 times (to 1.250e-4 s)")
             && e.contains("wheel–rail: largest force change")
             && e.contains("at vehicle 0 axle"),
         "{e}"

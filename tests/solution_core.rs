@@ -6,7 +6,10 @@
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{Material, Model, Section};
 use stayrail::script::{create_engine, ScriptEnv};
-use stayrail::solve::newmark::{Damping, DampingRegion, Newmark, TransientOptions};
+use stayrail::solve::assembly::{Assembler, NodeVec};
+use stayrail::solve::newmark::{
+    Coupling, Damping, DampingRegion, Interaction, Newmark, TransientOptions, TransientState,
+};
 use stayrail::solve::statics::{Control, StaticSolver, StaticsOptions};
 use stayrail::solve::State;
 use std::sync::{Arc, Mutex};
@@ -462,4 +465,192 @@ fn rayleigh_damping_leaves_the_track_springs_alone() {
         "{all} vs {}",
         -(cz + a1 * kz)
     );
+}
+
+/// A mass `m` on a spring `k` along x (node 1), and a coupled load on it that follows its
+/// motion, `F0 − c·u`, iterated as a train's wheel loads are.
+struct Follower {
+    f0: f64,
+    c: f64,
+    load: f64,
+    committed: f64,
+    calls: usize,
+    h: f64,
+    dt: f64,
+    /// Stall on full steps (settle in sub-steps), or on every step.
+    stall_full: bool,
+    stall_always: bool,
+    sizes: Vec<f64>,
+    reverts: usize,
+}
+
+impl Follower {
+    fn new(f0: f64, c: f64, dt: f64) -> Self {
+        Follower {
+            f0,
+            c,
+            load: f0,
+            committed: f0,
+            calls: 0,
+            h: dt,
+            dt,
+            stall_full: false,
+            stall_always: false,
+            sizes: Vec::new(),
+            reverts: 0,
+        }
+    }
+}
+
+impl Interaction for Follower {
+    fn predict(&mut self, _t1: f64, fext: &mut [NodeVec]) -> stayrail::Result<()> {
+        self.calls = 0;
+        self.load = self.committed;
+        fext[1][0] += self.load;
+        Ok(())
+    }
+
+    fn update(
+        &mut self,
+        _asm: &Assembler,
+        ts: &TransientState,
+        _t1: f64,
+        changes: &mut Vec<(usize, NodeVec)>,
+    ) -> stayrail::Result<Coupling> {
+        self.calls += 1;
+        if self.stall_always || (self.stall_full && self.h == self.dt) {
+            // loads at rest, yet never settled
+            return Ok(if self.calls >= 3 {
+                Coupling::Stalled
+            } else {
+                Coupling::Moving
+            });
+        }
+        let next = self.f0 - self.c * ts.state.u[1][0];
+        let dl = next - self.load;
+        if dl.abs() <= 1e-12 * self.f0 {
+            return Ok(Coupling::Settled);
+        }
+        self.load = next;
+        changes.push((1, [dl, 0.0, 0.0, 0.0, 0.0, 0.0]));
+        Ok(Coupling::Moving)
+    }
+
+    fn set_step(&mut self, h: f64) -> stayrail::Result<()> {
+        self.h = h;
+        self.sizes.push(h);
+        Ok(())
+    }
+
+    fn commit(&mut self) {
+        self.committed = self.load;
+    }
+
+    fn revert(&mut self) {
+        self.reverts += 1;
+        self.load = self.committed;
+    }
+
+    fn describe(&self) -> String {
+        format!("follower load {:.3e} N", self.load)
+    }
+}
+
+fn mass_on_spring(m: f64, k: f64) -> Model {
+    let mut md = Model::new();
+    let a = md.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = md.add_node([1.0, 0.0, 0.0]).unwrap();
+    md.fix(a, "all").unwrap();
+    md.fix(b, "y z").unwrap();
+    md.add_mass(b, m).unwrap();
+    md.add_spring(a, b, [k, 0.0, 0.0], [0.0; 3]).unwrap();
+    md
+}
+
+/// Average-acceleration Newmark of `m ü + (k + c) u = F0` from rest with zero initial
+/// acceleration, `n` steps of `h`: the closed-form recursion.
+fn newmark_sdof(m: f64, k: f64, f0: f64, h: f64, n: usize) -> f64 {
+    let (mut u, mut v, mut a) = (0.0f64, 0.0f64, 0.0f64);
+    for _ in 0..n {
+        // m a1 + k u1 = F0, a1 = 4(u1 − u − h v)/h² − a
+        let u1 = (f0 + m * (4.0 * (u + h * v) / (h * h) + a)) / (k + 4.0 * m / (h * h));
+        let a1 = 4.0 * (u1 - u - h * v) / (h * h) - a;
+        v += 0.5 * h * (a + a1);
+        (u, a) = (u1, a1);
+    }
+    u
+}
+
+fn coupled_options(dt: f64) -> TransientOptions {
+    TransientOptions {
+        dt,
+        duration: 10.0 * dt,
+        max_cuts: 3,
+        tol_force: 1e-10,
+        progress: false,
+        ..Default::default()
+    }
+}
+
+/// Requirement: a coupled step is accepted only once the interaction has settled and the
+/// bridge is in equilibrium with the settled loads: a load following the motion,
+/// F0 − c·u, converges to the step of m ü + (k + c) u = F0 (to 1e-9).
+#[test]
+fn coupled_step_converges_to_the_settled_loads() {
+    let (m, k, c, f0, dt) = (1e3, 4e6, 1e6, 1e4, 1e-3);
+    let md = mass_on_spring(m, k);
+    let st = State::undeformed(&md);
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &coupled_options(dt)).unwrap();
+    let mut f = Follower::new(f0, c, dt);
+    nm.step_coupled(&mut ts, &mut f).unwrap();
+    let expect = newmark_sdof(m, k + c, f0, dt, 1);
+    assert!(
+        (ts.state.u[1][0] - expect).abs() <= 1e-9 * expect.abs(),
+        "{} vs {expect}",
+        ts.state.u[1][0]
+    );
+    assert_eq!(nm.stats.cuts, 0);
+}
+
+/// Requirement: a coupled step whose interaction stalls is retried in sub-steps; here the
+/// halves settle, and the step ends where two Newmark half-steps put it, with the step size
+/// restored afterwards.
+#[test]
+fn a_stalled_coupled_step_is_retried_in_sub_steps() {
+    let (m, k, c, f0, dt) = (1e3, 4e6, 1e6, 1e4, 1e-3);
+    let md = mass_on_spring(m, k);
+    let st = State::undeformed(&md);
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &coupled_options(dt)).unwrap();
+    let mut f = Follower::new(f0, c, dt);
+    f.stall_full = true;
+    nm.step_coupled(&mut ts, &mut f).unwrap();
+    assert_eq!(nm.stats.cuts, 1);
+    assert_eq!(f.sizes, vec![dt / 2.0, dt]);
+    assert_eq!(f.reverts, 1);
+    assert!((ts.time - dt).abs() < 1e-15);
+    let expect = newmark_sdof(m, k + c, f0, dt / 2.0, 2);
+    assert!(
+        (ts.state.u[1][0] - expect).abs() <= 1e-9 * expect.abs(),
+        "{} vs {expect}",
+        ts.state.u[1][0]
+    );
+}
+
+/// Requirement: a coupled step that stalls at every sub-step stops the run with the time,
+/// the step cuts and the interaction's state, and the way out.
+#[test]
+fn a_coupled_step_that_always_stalls_stops_the_run() {
+    let (m, k, c, f0, dt) = (1e3, 4e6, 1e6, 1e4, 1e-3);
+    let md = mass_on_spring(m, k);
+    let st = State::undeformed(&md);
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &coupled_options(dt)).unwrap();
+    let mut f = Follower::new(f0, c, dt);
+    f.stall_always = true;
+    let e = nm.step_coupled(&mut ts, &mut f).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "coupled step 1 (t = 0.000125 s) stalled: the rails under the wheels came to rest while a wheel force kept switching for 3 trials (a contact patch appearing and vanishing), with the step cut 3 times (to 1.250e-4 s); follower load 1.000e4 N; reduce dt, loosen the tolerances, or accept stalled steps (accept_stalls: true)"
+    );
+    assert_eq!(ts.time, 0.0, "the state is the last committed one");
+    assert_eq!(f.h, dt, "the step size is restored");
 }

@@ -50,6 +50,8 @@ const KEYS: &[&str] = &[
     "nu",
     "constant",
     "strict",
+    "max_cuts",
+    "accept_stalls",
 ];
 
 fn rails_of(o: &Opts, model: &crate::model::Model) -> Result<Rails> {
@@ -100,7 +102,7 @@ fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRe
         duration: dt,
         damping,
         damping_on,
-        max_cuts: 0,
+        max_cuts: o.int_or("max_cuts", 3)?,
         ..TransientOptions::default()
     };
     // A step where a contact switches between one and two points (a flange touching
@@ -133,6 +135,7 @@ fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRe
         tol_rail: o.num_or("tol_rail", 1e-7)?,
         record_every: ((record_dt / dt).round() as usize).max(1),
         strict: o.bool_or("strict", false)?,
+        accept_stalls: o.bool_or("accept_stalls", false)?,
     };
     let spec = record_spec(&o, "passage", "passage", env)?;
     let mut s = m.write();
@@ -199,8 +202,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "passage",
         doc(
-            "m.passage(train, #{ track | rails, speed, dt, duration, start, irregularity, lead_in, record, record_dt, file, damping, alpha, beta, gamma, tol_force, tol_disp, max_iter, newton, tol_wheel, tol_rail, wheel, rail, mu, gauge, cant, e, nu, constant }) -> Passage",
-            "Run a train over the bridge with train–bridge coupling (Zhu et al. 2019): vehicles and bridge are integrated by Newmark-β and iterated within each step until the wheel–rail forces change by less than tol_wheel (default 1e-4) × the mean static wheel load and the rails under the wheels move by less than tol_rail (default 1e-7 m) between iterations; the loads are updated by interface quasi-Newton (IQN-ILS, with a per-wheel diagonal model learnt from the iterations as its base). The wheels run on `track` (from m.track; the train must stay on its rails, so lay it with an approach at least as long as the train) or on `rails`: [left ids, right ids], two beam lines (the same one twice for a beam that carries the wheels), off which the wheels are on rigid ground. speed in m/s (0: a standing train; give duration), dt in s (default 0.001). The train starts at rest on the rails in static equilibrium with the bridge, its first axle at the start of the bridge unless `start` gives the x of its front coupler face, and the run lasts until its last axle has left the bridge unless `duration` (s) is given. irregularity (x = 0 at the train's rear coupler face at the start) fades in over lead_in m (default 20). Bridge options as in m.transient (damping, alpha or beta/gamma, tol_force, tol_disp, max_iter (100), newton); contact options as in tr.run (wheel, rail, mu, gauge, cant, e, nu, constant). record: #{ nodes, cables } every record_dt s (default dt) into `file` (CSV, default passage_N.csv). The model's state is left unchanged.",
+            "m.passage(train, #{ track | rails, speed, dt, duration, start, irregularity, lead_in, record, record_dt, file, damping, alpha, beta, gamma, tol_force, tol_disp, max_iter, newton, tol_wheel, tol_rail, max_cuts, accept_stalls, strict, wheel, rail, mu, gauge, cant, e, nu, constant }) -> Passage",
+            "Run a train over the bridge with train–bridge coupling (Zhu et al. 2019): vehicles and bridge are integrated by Newmark-β and iterated within each step until the wheel–rail forces change by less than tol_wheel (default 1e-4) × the mean static wheel load and the rails under the wheels move by less than tol_rail (default 1e-7 m) between iterations; the loads are updated by interface quasi-Newton (IQN-ILS, with a per-wheel diagonal model learnt from the iterations as its base). The wheels run on `track` (from m.track; the train must stay on its rails, so lay it with an approach at least as long as the train) or on `rails`: [left ids, right ids], two beam lines (the same one twice for a beam that carries the wheels), off which the wheels are on rigid ground. speed in m/s (0: a standing train; give duration), dt in s (default 0.001). The train starts at rest on the rails in static equilibrium with the bridge, its first axle at the start of the bridge unless `start` gives the x of its front coupler face, and the run lasts until its last axle has left the bridge unless `duration` (s) is given. irregularity (x = 0 at the train's rear coupler face at the start) fades in over lead_in m (default 20). Bridge options as in m.transient (damping, alpha or beta/gamma, tol_force, tol_disp, max_iter (100), newton); contact options as in tr.run (wheel, rail, mu, gauge, cant, e, nu, constant). record: #{ nodes, cables } every record_dt s (default dt) into `file` (CSV, default passage_N.csv). A step that does not converge, or whose coupling stalls (the rails at rest while a wheel force keeps switching), is retried in halves down to max_cuts halvings (default 3); then the run stops naming the time and the wheel, unless accept_stalls: true, which accepts a step that still stalls and reports it in p.warnings() (kind \"coupling stall\"). The model's state is left unchanged.",
             example!("print(p);\nprint(p.max(\"dP/P\"));"),
         ),
     )

@@ -54,7 +54,9 @@
 use super::assembly::{Assembler, NodeVec};
 use super::beamline::{BeamLine, PointMap};
 use super::iqn::Iqn;
-use super::newmark::{Interaction, Newmark, TransientOptions, TransientState};
+use super::newmark::{
+    Coupling, Interaction, Newmark, TransientOptions, TransientState, STALL_TRIALS,
+};
 use super::state::State;
 use super::statics::{StaticSolver, StaticsOptions};
 use crate::contact::{ContactModel, RailState};
@@ -144,6 +146,9 @@ pub struct PassageOptions {
     /// Stop at the first safety warning of the train with an error, instead of reporting
     /// it.
     pub strict: bool,
+    /// Accept a step whose coupling stalls even in sub-steps (each is a warning of the
+    /// result) instead of stopping the run.
+    pub accept_stalls: bool,
 }
 
 /// What a passage did, beyond the bridge's counters.
@@ -157,8 +162,8 @@ pub struct PassageStats {
     pub coupling_max: usize,
     /// Iterations of the static start.
     pub start_iterations: usize,
-    /// Steps accepted with the rails at rest but a wheel force still switching (see
-    /// [`STALL_TRIALS`]), and the largest force mismatch left at such a step, N.
+    /// Steps accepted stalled (with `accept_stalls`; see [`STALL_TRIALS`]), and the largest
+    /// force mismatch left at such a step, N.
     pub stalled: (usize, f64),
     /// Largest relative force balance error of the train over all steps:
     /// |Σ P − Σ m (g + a_z)| / weight.
@@ -182,14 +187,14 @@ const OMEGA0: f64 = 0.3;
 /// IQN-ILS: columns kept, and from how many past steps.
 const IQN_COLUMNS: usize = 20;
 const IQN_REUSE: usize = 4;
-/// Trials in a row with every wheel's rail at rest (moving by less than a tenth of
-/// `tol_rail`) but some wheel force not settled, after which a step is accepted. The rails
-/// no longer move, so the loads no longer change, yet the train answers the same rails with
-/// forces tens of newtons apart: a contact patch that appears and vanishes from one trial
-/// to the next (the trace-line contact switches between a one- and a two-point contact).
-/// No load update can settle that; the step is accepted with the last trial's forces and
-/// counted, with the mismatch, in [`PassageStats::stalled`].
-pub const STALL_TRIALS: usize = 3;
+/// A stall: trials in a row ([`STALL_TRIALS`]) with every wheel's rail at rest (moving by
+/// less than a tenth of `tol_rail`) but some wheel force not settled. The rails no longer
+/// move, so the loads no longer change, yet the train answers the same rails with forces
+/// tens of newtons apart: a contact patch that appears and vanishes from one trial to the
+/// next (the trace-line contact switches between a one- and a two-point contact). No load
+/// update settles that at this step size: the step is retried in sub-steps, and if it
+/// still stalls the passage stops — or, with `accept_stalls`, the step is accepted with the
+/// last trial's forces and becomes a warning of the result.
 
 /// The train on the rails: the [`Interaction`] that the bridge's Newmark iterates with.
 pub struct TrainOnRails {
@@ -233,6 +238,18 @@ pub struct TrainOnRails {
     calm: usize,
     /// Steps accepted stalled, and the largest force mismatch left.
     pub stalled: (usize, f64),
+    accept_stalls: bool,
+    /// Stalled steps accepted since the last [`TrainOnRails::take_stalls`]: (time, wheel,
+    /// force mismatch N).
+    stall_log: Vec<(f64, usize, f64)>,
+    /// End time of the step under way, and of the last two committed steps (the load
+    /// prediction extrapolates over them).
+    t_trial: f64,
+    t_committed: f64,
+    t_before: f64,
+    /// The step size in force (dt, or a sub-step), and the smallest sub-step allowed.
+    h: f64,
+    h_min: f64,
 }
 
 /// The six motions of node `n`: displacement and rotation vector.
@@ -351,7 +368,24 @@ impl TrainOnRails {
             worst: (0, 0.0, 0.0),
             calm: 0,
             stalled: (0, 0.0),
+            accept_stalls: opts.accept_stalls,
+            stall_log: Vec::new(),
+            t_trial: 0.0,
+            t_committed: 0.0,
+            t_before: 0.0,
+            h: dt,
+            h_min: dt / 2f64.powi(opts.transient.max_cuts as i32),
         })
+    }
+
+    /// The stalled steps accepted since the last call: (time, wheel, force mismatch N).
+    pub fn take_stalls(&mut self) -> Vec<(f64, usize, f64)> {
+        std::mem::take(&mut self.stall_log)
+    }
+
+    /// The tolerance on a wheel force, N.
+    pub fn force_tolerance(&self) -> f64 {
+        self.tol_force
     }
 
     /// Number of wheels.
@@ -519,11 +553,18 @@ impl Interaction for TrainOnRails {
         self.place(t1);
         self.iter = 0;
         self.calm = 0;
-        // linear extrapolation from the last two steps (constant on the first: the static
-        // start leaves both equal)
+        self.t_trial = t1;
+        // linear extrapolation in time from the last two steps (constant on the first: the
+        // static start leaves both at t = 0)
+        let span = self.t_committed - self.t_before;
+        let w = if span > 0.0 {
+            (t1 - self.t_committed) / span
+        } else {
+            0.0
+        };
         for ((l, c), b) in self.load.iter_mut().zip(&self.committed).zip(&self.before) {
             for d in 0..3 {
-                l[d] = 2.0 * c[d] - b[d];
+                l[d] = c[d] + w * (c[d] - b[d]);
             }
         }
         self.iqn.next_step();
@@ -537,11 +578,11 @@ impl Interaction for TrainOnRails {
         ts: &TransientState,
         t1: f64,
         changes: &mut Vec<(usize, NodeVec)>,
-    ) -> Result<bool> {
+    ) -> Result<Coupling> {
         self.iter += 1;
         if self.iter == 1 {
             // the bridge has not yet moved with the predicted loads
-            return Ok(false);
+            return Ok(Coupling::Moving);
         }
         self.rails_prev.copy_from_slice(&self.rails);
         self.rail_states(Some(asm), ts, t1)?;
@@ -576,13 +617,18 @@ impl Interaction for TrainOnRails {
         }
         self.worst = worst;
         if settled {
-            return Ok(true);
+            return Ok(Coupling::Settled);
         }
         self.calm = if at_rest { self.calm + 1 } else { 0 };
         if self.calm >= STALL_TRIALS {
+            // retried in sub-steps first; accepted (if at all) only at the smallest
+            if !(self.accept_stalls && self.h <= self.h_min * (1.0 + 1e-9)) {
+                return Ok(Coupling::Stalled);
+            }
             self.stalled.0 += 1;
             self.stalled.1 = self.stalled.1.max(worst.1);
-            return Ok(true);
+            self.stall_log.push((t1, worst.0, worst.1));
+            return Ok(Coupling::Settled);
         }
         self.iqn.update(&mut self.x, &self.xt);
         for k in 0..self.load.len() {
@@ -601,13 +647,24 @@ impl Interaction for TrainOnRails {
                 changes.extend(nodal_loads(map, &dl));
             }
         }
-        Ok(false)
+        Ok(Coupling::Moving)
+    }
+
+    fn set_step(&mut self, h: f64) -> Result<()> {
+        if h != self.h {
+            self.h = h;
+            self.iqn.forget_steps();
+            self.train.set_step(h)?;
+        }
+        Ok(())
     }
 
     fn commit(&mut self) {
         self.train.commit();
         self.before.copy_from_slice(&self.committed);
         self.committed.copy_from_slice(&self.load);
+        self.t_before = self.t_committed;
+        self.t_committed = self.t_trial;
         self.coupling_max = self.coupling_max.max(self.iter.saturating_sub(1));
     }
 
@@ -704,6 +761,9 @@ pub fn passage(
             progress.clear();
             return Err(Error::NoConvergence(format!("passage: {e}")));
         }
+        for (t, wheel, mismatch) in coupling.take_stalls() {
+            trec.stall(wheel, t, mismatch, coupling.force_tolerance());
+        }
         if trec.step(&coupling.train, ts.time) > 0 && opts.strict {
             progress.clear();
             return Err(trec.strict_error("passage"));
@@ -731,7 +791,7 @@ pub fn passage(
     ));
     if stats.stalled.0 > 0 {
         progress.stage(&format!(
-            "passage: {} steps accepted with the rails at rest but a wheel force switching (a contact patch appearing and vanishing), leaving up to {:.1} N between the train's and the bridge's wheel forces",
+            "passage: {} steps accepted stalled (accept_stalls), leaving up to {:.1} N between the train's and the bridge's wheel forces; see the warnings",
             stats.stalled.0, stats.stalled.1
         ));
     }

@@ -119,6 +119,16 @@ impl Iqn {
         }
     }
 
+    /// The step size changed (a coupled step cut into sub-steps, or back): the columns of
+    /// earlier steps describe another interface Jacobian, so drop them all; the diagonal
+    /// model, a coarse per-component damping, is kept.
+    pub fn forget_steps(&mut self) {
+        while let Some((v, w, _)) = self.cols.pop() {
+            self.spare.push((v, w));
+        }
+        self.have_prev = false;
+    }
+
     /// The step was rejected: forget its columns.
     pub fn reject_step(&mut self) {
         while self.cols.last().is_some_and(|c| c.2 == self.step) {

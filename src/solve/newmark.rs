@@ -66,6 +66,10 @@ use super::linear::{Factor, FactorError};
 use super::moving::{MovingLoad, MovingPath};
 use super::state::State;
 use super::statics::{commit_cables, external_load, model_size};
+
+/// Trials in a row with the structure at rest under the interaction but its loads still
+/// switching, after which an interaction reports [`Coupling::Stalled`].
+pub const STALL_TRIALS: usize = 3;
 use crate::model::{Model, DOF_NAMES};
 use crate::results::{History, Progress, RecordSpec, Recorder, RunStats};
 use crate::{Error, Result};
@@ -442,8 +446,22 @@ pub struct TransientState {
 enum StepFailure {
     /// Did not converge: (relative residual, worst equation).
     Diverged(f64, usize),
+    /// The interaction stalled.
+    Stalled,
     /// Hard error (singular matrix, interrupt).
     Fatal(Error),
+}
+
+/// Where an interaction stands after an update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coupling {
+    /// Its loads are still changing.
+    Moving,
+    /// Its loads and the motion they depend on agree within its tolerances.
+    Settled,
+    /// The iteration cannot settle at this step size (its loads keep switching while the
+    /// motion is at rest): the step is to be retried with sub-steps.
+    Stalled,
 }
 
 /// Loads that depend on the structure's motion within a step — a train on the rails — and
@@ -460,14 +478,17 @@ pub trait Interaction {
     /// added. Bring the interaction up to date with that motion, push the changes of its
     /// loads (node, force and moment; nodes with their own DOFs only) into `changes`, and
     /// say whether the loads and the motion they depend on have stopped changing (within
-    /// the interaction's tolerances).
+    /// the interaction's tolerances), or cannot be made to.
     fn update(
         &mut self,
         asm: &Assembler,
         ts: &TransientState,
         t1: f64,
         changes: &mut Vec<(usize, NodeVec)>,
-    ) -> Result<bool>;
+    ) -> Result<Coupling>;
+
+    /// The following steps have size `h` (a step cut into sub-steps, or back to `dt`).
+    fn set_step(&mut self, h: f64) -> Result<()>;
 
     /// The step converged: accept the interaction's trial state.
     fn commit(&mut self);
@@ -919,9 +940,14 @@ impl<'m> Newmark<'m> {
                 None => true,
                 Some(i) => {
                     self.changes.clear();
-                    let done = i
+                    let done = match i
                         .update(&self.asm, ts, t1, &mut self.changes)
-                        .map_err(StepFailure::Fatal)?;
+                        .map_err(StepFailure::Fatal)?
+                    {
+                        Coupling::Moving => false,
+                        Coupling::Settled => true,
+                        Coupling::Stalled => return Err(StepFailure::Stalled),
+                    };
                     if known.is_some() && !self.changes.is_empty() {
                         let n = self.r.len();
                         self.work2[n..].copy_from_slice(&self.r);
@@ -1064,6 +1090,7 @@ impl<'m> Newmark<'m> {
                     self.revert(ts);
                     return Err(e);
                 }
+                Err(StepFailure::Stalled) => unreachable!("a step without interaction"),
                 Err(StepFailure::Diverged(rel, worst)) => {
                     self.revert(ts);
                     if level >= self.opts.max_cuts {
@@ -1090,9 +1117,11 @@ impl<'m> Newmark<'m> {
 }
 
 impl Newmark<'_> {
-    /// Advance one time step `dt` iterating with `inter` (no sub-stepping: the interaction
-    /// steps with `dt`). A step that does not converge is reverted, with the interaction,
-    /// and reported with the time, the residual, the worst DOF and the interaction's state.
+    /// Advance one time step `dt` iterating with `inter`. A step that does not converge
+    /// (the bridge's residual, or the interaction stalling) is reverted, with the
+    /// interaction, and retried in halves, down to `max_cuts` halvings (the sub-step
+    /// doubles again after four successes); then the run stops with the time, the residual,
+    /// the worst DOF and the interaction's state.
     ///
     /// Between the bridge's own Newton corrections (its first two iterates) and the check
     /// once the interaction has settled, each iteration solves for the interaction's load
@@ -1107,33 +1136,77 @@ impl Newmark<'_> {
         inter: &mut dyn Interaction,
     ) -> Result<()> {
         let dt = self.opts.dt;
-        let t1 = self.t0 + (ts.step + 1) as f64 * dt;
-        match self.try_step(ts, dt, t1, Some(&mut *inter)) {
-            Ok(()) => {
-                self.commit(ts, t1);
-                inter.commit();
-                self.stats.substeps += 1;
-                ts.step += 1;
-                self.stats.steps += 1;
-                Ok(())
+        let t_end = self.t0 + (ts.step + 1) as f64 * dt;
+        let mut h = dt;
+        let mut level = 0;
+        let mut successes = 0;
+        let result = loop {
+            if t_end - ts.time <= 1e-9 * dt {
+                break Ok(());
             }
-            Err(StepFailure::Fatal(e)) => {
-                self.revert(ts);
-                inter.revert();
-                Err(e)
+            // as in `step`: keep h on a regular step so that the factorisation stays valid
+            let rest = t_end - ts.time;
+            let hs = if rest < h * (1.0 - 1e-9) { rest } else { h };
+            let t1 = if rest <= hs * (1.0 + 1e-9) {
+                t_end
+            } else {
+                ts.time + hs
+            };
+            match self.try_step(ts, hs, t1, Some(&mut *inter)) {
+                Ok(()) => {
+                    self.commit(ts, t1);
+                    inter.commit();
+                    self.stats.substeps += 1;
+                    successes += 1;
+                    if level > 0 && successes == 4 {
+                        level -= 1;
+                        h *= 2.0;
+                        successes = 0;
+                        if let Err(e) = inter.set_step(h) {
+                            break Err(e);
+                        }
+                    }
+                }
+                Err(StepFailure::Fatal(e)) => {
+                    self.revert(ts);
+                    inter.revert();
+                    break Err(e);
+                }
+                Err(failure) => {
+                    self.revert(ts);
+                    let state = inter.describe();
+                    inter.revert();
+                    if level >= self.opts.max_cuts {
+                        let why = match failure {
+                            StepFailure::Diverged(rel, worst) => {
+                                let (node, dof) = self.asm.dofs.describe(worst);
+                                format!("did not converge in {} iterations: bridge relative residual {rel:.3e} (worst DOF node {node} {dof})", self.opts.max_iter)
+                            }
+                            _ => format!("stalled: the rails under the wheels came to rest while a wheel force kept switching for {STALL_TRIALS} trials (a contact patch appearing and vanishing)"),
+                        };
+                        break Err(Error::NoConvergence(format!(
+                            "coupled step {} (t = {t1:.6} s) {why}, with the step cut {level} times (to {hs:.3e} s); {state}; reduce dt, loosen the tolerances, or accept stalled steps (accept_stalls: true)",
+                            ts.step + 1,
+                        )));
+                    }
+                    level += 1;
+                    h /= 2.0;
+                    successes = 0;
+                    self.stats.cuts += 1;
+                    if let Err(e) = inter.set_step(h) {
+                        break Err(e);
+                    }
+                }
             }
-            Err(StepFailure::Diverged(rel, worst)) => {
-                self.revert(ts);
-                let state = inter.describe();
-                inter.revert();
-                let (node, dof) = self.asm.dofs.describe(worst);
-                Err(Error::NoConvergence(format!(
-                    "coupled step {} (t = {t1:.6} s) did not converge in {} iterations: bridge relative residual {rel:.3e} (worst DOF node {node} {dof}); {state}; reduce dt or loosen the tolerances",
-                    ts.step + 1,
-                    self.opts.max_iter
-                )))
-            }
+        };
+        if h != dt {
+            inter.set_step(dt)?;
         }
+        result?;
+        ts.time = t_end;
+        ts.step += 1;
+        self.stats.steps += 1;
+        Ok(())
     }
 }
 

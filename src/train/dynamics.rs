@@ -400,6 +400,18 @@ impl VehicleDynamics {
         }
     }
 
+    /// Take steps of `dt` from now on (a coupled step cut into sub-steps, or back), with
+    /// the iteration matrix rebuilt for it at the committed state.
+    pub fn set_step(&mut self, dt: f64) -> Result<()> {
+        if dt == self.dt {
+            return Ok(());
+        }
+        self.dt = dt;
+        let (u, v) = (self.u, self.v);
+        let from = self.committed_rails;
+        self.factor_at(&u, &v, &from)
+    }
+
     /// Advance a trial state from the committed one to the end of the step, for the rail
     /// states `rails` (one per wheel) at that time. Leaves the contact forces in
     /// [`Self::contacts`]. `time` only names the step in errors. When Newton fails (a wheel
@@ -735,5 +747,10 @@ impl TrainDynamics {
     /// Forget the trial step of every vehicle.
     pub fn revert(&mut self) {
         self.vehicles.iter_mut().for_each(VehicleDynamics::revert);
+    }
+
+    /// Take steps of `dt` from now on (see [`VehicleDynamics::set_step`]).
+    pub fn set_step(&mut self, dt: f64) -> Result<()> {
+        self.vehicles.iter_mut().try_for_each(|v| v.set_step(dt))
     }
 }

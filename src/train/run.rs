@@ -243,6 +243,11 @@ impl TrainRecorder {
         self.safety.check(td, t)
     }
 
+    /// Record a coupled step accepted stalled (see [`SafetyMonitor::stall`]).
+    pub fn stall(&mut self, wheel: usize, t: f64, mismatch: f64, tol: f64) {
+        self.safety.stall(wheel, t, mismatch, tol);
+    }
+
     /// The recorded histories and the warnings.
     pub fn finish(self) -> RunResult {
         let mut res = self.res;

@@ -70,15 +70,19 @@ pub enum WarningKind {
     WheelsetLateral,
     /// A bogie hunting.
     Hunting,
+    /// A coupled train–bridge step accepted with its wheel force unsettled (a passage with
+    /// `accept_stalls`): the value is the force left between train and bridge, N.
+    CouplingStall,
 }
 
 impl WarningKind {
-    const ALL: [WarningKind; 5] = [
+    const ALL: [WarningKind; 6] = [
         WarningKind::WheelLift,
         WarningKind::DerailmentQuotient,
         WarningKind::Unloading,
         WarningKind::WheelsetLateral,
         WarningKind::Hunting,
+        WarningKind::CouplingStall,
     ];
 
     /// Short name, as scripts see it.
@@ -89,6 +93,7 @@ impl WarningKind {
             WarningKind::Unloading => "dP/P",
             WarningKind::WheelsetLateral => "H",
             WarningKind::Hunting => "hunting",
+            WarningKind::CouplingStall => "coupling stall",
         }
     }
 }
@@ -155,6 +160,10 @@ impl fmt::Display for Warning {
             WarningKind::Hunting => format!(
                 "hunting: bogie-frame lateral acceleration above {:.1} m/s² for {} cycles (worst {:.1} m/s² at t = {:.3} s)",
                 self.limit, self.first, self.worst.0, self.worst.1
+            ),
+            WarningKind::CouplingStall => format!(
+                "coupled step accepted stalled, {:.1} N between the train's and the bridge's wheel force (tolerance {:.1} N; worst {:.1} N at t = {:.3} s)",
+                self.first, self.limit, self.worst.0, self.worst.1
             ),
         };
         write!(
@@ -244,7 +253,7 @@ pub struct SafetyMonitor {
     /// Static load of every wheel (train order), N.
     p_static: Vec<f64>,
     /// Index into `warnings` of each (vehicle, wheelset or bogie, kind), if raised.
-    raised: Vec<[[Option<usize>; 5]; NWS]>,
+    raised: Vec<[[Option<usize>; 6]; NWS]>,
     hunting: Vec<[HuntingDetector; 2]>,
     warnings: Vec<Warning>,
 }
@@ -263,7 +272,7 @@ impl SafetyMonitor {
             limits,
             peaks: vec![Peaks::default(); n],
             p_static,
-            raised: vec![[[None; 5]; NWS]; n],
+            raised: vec![[[None; 6]; NWS]; n],
             hunting: vec![[det; 2]; n],
             warnings: Vec::new(),
         }
@@ -320,6 +329,25 @@ impl SafetyMonitor {
                 true
             }
         }
+    }
+
+    /// Record a coupled step accepted stalled at time `t`, at `wheel` (train order, eight
+    /// to a vehicle), with `mismatch` N left against the tolerance `tol` N.
+    pub fn stall(&mut self, wheel: usize, t: f64, mismatch: f64, tol: f64) {
+        let (v, w) = (
+            wheel / super::dynamics::NWHEELS,
+            wheel % super::dynamics::NWHEELS,
+        );
+        let side = if w % 2 == 0 { "left" } else { "right" };
+        self.exceed(
+            WarningKind::CouplingStall,
+            v,
+            w / 2,
+            Some(side),
+            t,
+            mismatch,
+            tol,
+        );
     }
 
     /// Check the committed state of `td` at time `t`; returns how many new warnings it
