@@ -45,7 +45,9 @@ use stayrail::solve::assembly::{Assembler, NodeVec};
 use stayrail::solve::beamline::BeamLine;
 use stayrail::solve::coupled::{PassageOptions, Rails, TrainOnRails};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
-use stayrail::solve::newmark::{Damping, Interaction, Newmark, TransientOptions, TransientState};
+use stayrail::solve::newmark::{
+    Coupling, Damping, Interaction, Newmark, TransientOptions, TransientState,
+};
 use stayrail::solve::statics::{StaticSolver, StaticsOptions};
 use stayrail::solve::State;
 use stayrail::track::deck::{lay_track, Track, TrackSpec};
@@ -106,7 +108,7 @@ impl Interaction for Timed<'_> {
         ts: &TransientState,
         t1: f64,
         changes: &mut Vec<(usize, NodeVec)>,
-    ) -> stayrail::Result<bool> {
+    ) -> stayrail::Result<Coupling> {
         let t = Instant::now();
         let r = self.inner.update(asm, ts, t1, changes);
         self.update += t.elapsed();
@@ -115,7 +117,7 @@ impl Interaction for Timed<'_> {
             if self.first {
                 eprintln!("  update {}: step begins (no trial)", self.updates);
             } else {
-                let done = matches!(r, Ok(true));
+                let done = matches!(r, Ok(Coupling::Settled));
                 eprintln!(
                     "  update {} (settled: {done}): {}",
                     self.updates,
@@ -135,6 +137,10 @@ impl Interaction for Timed<'_> {
 
     fn revert(&mut self) {
         self.inner.revert();
+    }
+
+    fn set_step(&mut self, h: f64) -> stayrail::Result<()> {
+        self.inner.set_step(h)
     }
 
     fn describe(&self) -> String {

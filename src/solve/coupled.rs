@@ -187,15 +187,14 @@ const OMEGA0: f64 = 0.3;
 /// IQN-ILS: columns kept, and from how many past steps.
 const IQN_COLUMNS: usize = 20;
 const IQN_REUSE: usize = 4;
-/// A stall: trials in a row ([`STALL_TRIALS`]) with every wheel's rail at rest (moving by
-/// less than a tenth of `tol_rail`) but some wheel force not settled. The rails no longer
-/// move, so the loads no longer change, yet the train answers the same rails with forces
-/// tens of newtons apart: a contact patch that appears and vanishes from one trial to the
-/// next (the trace-line contact switches between a one- and a two-point contact). No load
-/// update settles that at this step size: the step is retried in sub-steps, and if it
-/// still stalls the passage stops — or, with `accept_stalls`, the step is accepted with the
-/// last trial's forces and becomes a warning of the result.
-
+// A stall: trials in a row ([`STALL_TRIALS`]) with every wheel's rail at rest (moving by
+// less than a tenth of `tol_rail`) but some wheel force not settled. The rails no longer
+// move, so the loads no longer change, yet the train answers the same rails with forces
+// tens of newtons apart: a contact patch that appears and vanishes from one trial to the
+// next (the trace-line contact switches between a one- and a two-point contact). No load
+// update settles that at this step size: the step is retried in sub-steps, and if it
+// still stalls the passage stops — or, with `accept_stalls`, the step is accepted with the
+// last trial's forces and becomes a warning of the result.
 /// The train on the rails: the [`Interaction`] that the bridge's Newmark iterates with.
 pub struct TrainOnRails {
     lines: [BeamLine; 2],
