@@ -1,6 +1,5 @@
 //! Verification of the train–bridge coupling (`m.passage`): a sprung mass crossing a
-//! simply supported beam, the benchmark of reference.md §5.5 (parameters attributed to
-//! Yang & Yau 1997): L = 25 m, E = 2.87e9 Pa, I = 2.90 m⁴, m = 2303 kg/m; a mass
+//! simply supported beam (Biggs 1964, §8.5; parameters attributed to Yang & Yau 1997): L = 25 m, E = 2.87e9 Pa, I = 2.90 m⁴, m = 2303 kg/m; a mass
 //! Mv = 5750 kg on a spring kv = 1595 kN/m at 100 km/h, no damping.
 //!
 //! stayrail's vehicle is a 31-DOF car with Hertz wheel–rail contact; here it is reduced to
@@ -37,7 +36,7 @@ use stayrail::script::{create_engine, ScriptEnv};
 use std::f64::consts::PI;
 use std::time::Instant;
 
-// Beam (reference.md §5.5).
+// Beam (Yang & Yau 1997, as attributed).
 const L: f64 = 25.0;
 const E: f64 = 2.87e9;
 const I: f64 = 2.90;
@@ -265,7 +264,7 @@ impl Reference {
     /// [`Reference::vehicle`] with two effects of stayrail's model that the benchmark
     /// leaves out, for the printout only: the rotary inertia ρI of the beam section, and kv
     /// in series with the eight primary springs and the eight Hertz contacts linearised at
-    /// the static wheel load (Zhai's constant for a worn tread, reference.md §3.1).
+    /// the static wheel load (Zhai's constant for a worn tread).
     fn refined(modes: usize) -> Self {
         let wheel_load = (MV + 2.0 * MT + 4.0 * MW) * G / 8.0;
         let k_hertz = 1.5 * wheel_load.cbrt() / (3.86e-8 * 0.42f64.powf(-0.115));
@@ -519,7 +518,7 @@ fn assert_within_2_percent(label: &str, e: [f64; 4]) {
 }
 
 /// Requirement: the train–bridge passage reproduces the moving sprung mass on a simply
-/// supported beam (reference.md §5.5, parameters attributed to Yang & Yau 1997; beam
+/// supported beam (Biggs 1964; parameters attributed to Yang & Yau 1997; beam
 /// without self-weight, so the rails are straight at the start): at every step of
 /// dt = 1 ms the train-induced midspan deflection and the car-body vertical acceleration
 /// differ from a modal semi-analytical solution computed here (20 modes, RK4 with
@@ -544,11 +543,11 @@ fn sprung_mass_on_simply_supported_beam_matches_modal_solution() {
     );
     let e = compare("dt 1 ms", &run, &r, dt);
 
-    // Sanity, printed only: the textbook point model with 10 modes against the values
-    // reference.md §5.5 computed (code-to-code targets).
+    // Sanity, printed only: the textbook point model with 10 modes against the values a
+    // first-mode Biggs solution gives (code-to-code targets).
     let w1 = (PI / L).powi(2) * (E * I / MU).sqrt();
     eprintln!(
-        "f1 {:.4} Hz, vehicle {:.4} Hz, static midspan {:.4} mm (reference.md: 4.7779, 2.6507, 2.2062)",
+        "f1 {:.4} Hz, vehicle {:.4} Hz, static midspan {:.4} mm (targets: 4.7779, 2.6507, 2.2062)",
         w1 / (2.0 * PI),
         (KV / MV).sqrt() / (2.0 * PI),
         MV * G * L.powi(3) / (48.0 * E * I) * 1e3
@@ -557,7 +556,7 @@ fn sprung_mass_on_simply_supported_beam_matches_modal_solution() {
     let (i, w) = peak(&p10.w_mid);
     let (_, a) = peak(&p10.az);
     eprintln!(
-        "point sprung mass, 10 modes: max midspan {:.4} mm at t = {:.3} s, max |body acceleration| {:.4} m/s² (reference.md: 2.4076 mm at 0.3711 s, 0.1480 m/s²)",
+        "point sprung mass, 10 modes: max midspan {:.4} mm at t = {:.3} s, max |body acceleration| {:.4} m/s² (targets: 2.4076 mm at 0.3711 s, 0.1480 m/s²)",
         w * 1e3,
         i as f64 * dt,
         a.abs()

@@ -8,7 +8,8 @@ use stayrail::model::{Material, Model, Section};
 use stayrail::script::{create_engine, ScriptEnv};
 use stayrail::solve::assembly::{Assembler, NodeVec};
 use stayrail::solve::newmark::{
-    Coupling, Damping, DampingRegion, Interaction, Newmark, TransientOptions, TransientState,
+    Coupling, Damping, DampingRegion, Interaction, Newmark, TimeLoad, TransientOptions,
+    TransientState,
 };
 use stayrail::solve::statics::{Control, StaticSolver, StaticsOptions};
 use stayrail::solve::State;
@@ -653,4 +654,71 @@ fn a_coupled_step_that_always_stalls_stops_the_run() {
     );
     assert_eq!(ts.time, 0.0, "the state is the last committed one");
     assert_eq!(f.h, dt, "the step size is restored");
+}
+
+/// Requirement: a transient with equations that carry no mass says so, naming one; a
+/// model with mass everywhere has no such warning.
+#[test]
+fn massless_equations_are_a_warning() {
+    let (m, k, dt) = (1e3, 4e6, 1e-3);
+    let md = mass_on_spring(m, k);
+    let st = State::undeformed(&md);
+    let (nm, _) = Newmark::new(&md, &st, &coupled_options(dt)).unwrap();
+    assert!(nm.warnings().is_empty(), "{:?}", nm.warnings());
+    // A column whose beams have no density: lumped masses give the translations mass,
+    // the rotations have none.
+    let (mut col, tip) = column(5.0, 2);
+    for n in 1..=tip {
+        col.add_mass(n, 10.0).unwrap();
+    }
+    let st = State::undeformed(&col);
+    let (nm, _) = Newmark::new(&col, &st, &coupled_options(dt)).unwrap();
+    let w = nm.warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("transient: 6 equations have no mass (the first: node 1 rx)"),
+        "{}",
+        w[0]
+    );
+}
+
+/// Requirement: a cable built with `slack: false` that goes into compression during a
+/// transient is a warning of the run, naming the cable and the time; a tension-only cable
+/// that hangs slack is not.
+#[test]
+fn cable_compression_in_a_transient_is_a_warning() {
+    for slack in [false, true] {
+        let mut m = cable_and_spring();
+        m.stays[0].slack = slack;
+        m.add_mass(1, 10.0).unwrap();
+        let mut st = State::undeformed(&m);
+        statics(&m, &mut st, &steps(1)).unwrap();
+        let opts = TransientOptions {
+            dt: 1e-3,
+            duration: 0.05,
+            loads: vec![TimeLoad {
+                node: 1,
+                dof: 0,
+                times: vec![0.0, 0.01, 1.0],
+                values: vec![0.0, -5e3, -5e3],
+            }],
+            progress: false,
+            ..Default::default()
+        };
+        let (mut nm, mut ts) = Newmark::new(&m, &st, &opts).unwrap();
+        for _ in 0..50 {
+            nm.step(&mut ts).unwrap();
+        }
+        let w = nm.warnings();
+        if slack {
+            assert!(w.is_empty(), "{w:?}");
+        } else {
+            assert_eq!(w.len(), 1, "{w:?}");
+            assert!(
+                w[0].starts_with("transient: cable 0 segment 0 carried compression"),
+                "{}",
+                w[0]
+            );
+        }
+    }
 }

@@ -1,5 +1,5 @@
 //! Verification of the nonlinear statics against closed-form and published results
-//! (DESIGN.md section 5, rungs 2). Every reference is computed here from its formula.
+//! Every reference is computed here from its formula.
 
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{Material, Model, Section};

@@ -1,4 +1,4 @@
-//! Verification of the track laid on a deck (DESIGN.md section 5, rung 5 groundwork):
+//! Verification of the track laid on a deck:
 //! weights add up, and a rail on pads and ballast behaves as a beam on an elastic foundation.
 
 use stayrail::model::{Material, Model, Section};

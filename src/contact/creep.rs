@@ -1,6 +1,6 @@
 //! Tangential contact: Kalker's linear theory (coefficients C11, C22, C23, C33 of the
-//! contact ellipse) saturated by Shen–Hedrick–Elkins. Tables and formulas: reference.md
-//! §3.3–3.4 (Kalker 1990 Table E.3 via CONTACT and ORVD; C33 from VTCM).
+//! contact ellipse) saturated by Shen–Hedrick–Elkins. Tables and formulas: Kalker (1990), Table E.3, as
+//! tabulated in CONTACT and ORVD; C33 from VTCM.
 
 use super::hertz::interp;
 use std::f64::consts::PI;

@@ -9,7 +9,7 @@
 //! `P = C + η l + R u` with `u_x = R' l_x`,
 //! `u_y = (−R' l_x² l_y + m l_z)/(1 − l_x²)`, `u_z = (−R' l_x² l_z − m l_y)/(1 − l_x²)`,
 //! `m = √(1 − l_x²(1 + R'²))` (derived for this code; the same trace line as Chen & Zhai's,
-//! reference.md §3.5, there written with z down). The contact point of a profile region
+//! as coded in VTCM, there written with z down). The contact point of a profile region
 //! (tread, flange) is the point of the trace line with the smallest vertical distance to
 //! the rail surface; a negative distance is the compression that Hertz's law turns into
 //! a normal force.
@@ -66,7 +66,7 @@ pub struct ContactParams {
 
 impl Default for ContactParams {
     /// E 2.06e11 Pa, ν 0.3, μ 0.3, gauge 1.435 m, cant 1/40, r0 0.42 m, b0 0.7465 m
-    /// (reference.md §3: VTCM's values), Zhai's constant.
+    /// (VTCM's values), Zhai's constant.
     fn default() -> Self {
         ContactParams {
             e: 2.06e11,

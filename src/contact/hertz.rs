@@ -1,7 +1,7 @@
 //! Normal contact: Hertz's law N = (δ/G)^1.5 with loss of contact, Zhai's empirical
 //! contact constants, the exact Hertz constant from the profile curvatures, and the
-//! contact-ellipse semi-axes. Formulas and tables: reference.md §3.1–3.2 (Zhai; VTCM
-//! `wheel_rail_contact.py`).
+//! contact-ellipse semi-axes. Formulas and tables: Zhai's spatial wheel–rail model, as coded
+//! in VTCM (`physics_modules/wheel_rail_contact.py` of the VTCM_simulation repository).
 
 use super::profile::TreadKind;
 

@@ -280,6 +280,7 @@ impl Recorder {
             envelope,
             stats,
             last,
+            warnings: Vec::new(),
         })
     }
 }
@@ -294,6 +295,7 @@ pub struct History {
     envelope: Envelope,
     stats: RunStats,
     last: TransientState,
+    warnings: Vec<String>,
 }
 
 impl History {
@@ -315,6 +317,17 @@ impl History {
     /// Statistics of the run.
     pub fn stats(&self) -> RunStats {
         self.stats
+    }
+
+    /// Warnings on the run (massless equations, cables in compression).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The history with `warnings` attached.
+    pub fn with_warnings(mut self, warnings: Vec<String>) -> Self {
+        self.warnings = warnings;
+        self
     }
 
     /// The state at the end of the run (to continue or inspect).

@@ -323,7 +323,7 @@ pub fn register(api: &mut Api) {
         "sturm",
         doc(
             "md.sturm() -> #{ check_hz, sturm_count, returned, passed }",
-            "The completeness proof: the number of eigenvalues below check_hz (just above the highest returned frequency) from the inertia of K − σM, and the number of returned modes below it; passed when they agree.",
+            "The completeness check (a check, not a proof: the factorisation does not pivot): the number of eigenvalues below check_hz (just above the highest returned frequency) from the inertia of K − σM, and the number of returned modes below it; passed when they agree.",
             example!("print(md.sturm());"),
         ),
     )

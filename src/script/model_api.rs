@@ -1,4 +1,4 @@
-//! Script names of the model and its static solution (DESIGN.md section 4): `model`,
+//! Script names of the model and its static solution: `model`,
 //! `material`, `section`, `m.node`, `m.fix`, `m.beam`, `m.cable`, `m.spring`, `m.rigid`,
 //! `m.mass`, `m.load`, `m.gravity`, `m.coords`, `m.cable_nodes`, `m.statics`, `st.disp`,
 //! `st.reaction`, `m.tension`, `m.shape`.

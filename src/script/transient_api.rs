@@ -458,6 +458,18 @@ pub fn register(api: &mut Api) {
     )
     .register_into_engine(api.engine, |h: &mut HistoryRef| stats_map(&h.0));
 
+    api.reg(
+        "warnings",
+        doc(
+            "h.warnings() -> [string]",
+            "Warnings on a transient run (also printed on stderr): equations without mass, whose accelerations are not meaningful; cables built with slack: false that went into compression.",
+            example!("print(h.warnings());"),
+        ),
+    )
+    .register_into_engine(api.engine, |h: &mut HistoryRef| -> Array {
+        h.0.warnings().iter().map(|w| Dynamic::from(w.clone())).collect()
+    });
+
     let env = api.env.clone();
     api.reg("save_csv", super::Doc::Overload)
         .register_into_engine(

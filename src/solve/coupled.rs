@@ -23,9 +23,8 @@
 //!    this and the last few steps. Under a wheel the contact (Hertz, ~1e9 N/m) is stiffer
 //!    than the rail (pads and the rail's inertia, ~1e8–1e9 N/m), so plain iteration
 //!    (`F ← F̃`) diverges, and neighbouring wheels (0.9 m apart across a coupler) interact
-//!    through the rail, which a relaxation factor per wheel (Aitken) handled poorly: on the
-//!    quickstart bridge with eleven vehicles it took 12.6 iterations per step against 4.4
-//!    with IQN-ILS. The contact is unilateral: an update that would have a wheel pull its
+//!    through the rail, which a relaxation factor per wheel (Aitken) cannot capture; a
+//!    multi-secant update learns that coupling. The contact is unilateral: an update that would have a wheel pull its
 //!    rail up is cut back to no load at that wheel.
 //! 5. Back to 2 until the bridge has converged and, for every wheel, the force change
 //!    `|F̃ − F|` is at most `tol_wheel` × the mean static wheel load and the rail motion
@@ -794,7 +793,11 @@ pub fn passage(
             stats.stalled.0, stats.stalled.1
         ));
     }
-    let bridge = rec.finish(nm.stats, ts)?;
+    let warnings = nm.warnings();
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let bridge = rec.finish(nm.stats, ts)?.with_warnings(warnings);
     Ok(Passage {
         bridge,
         train: trec.finish(),

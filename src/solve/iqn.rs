@@ -58,8 +58,8 @@ pub struct Iqn {
 /// residual plus the correction `W c`, a correction at most twice the residual). Near the
 /// fixed point of a stiff contact the step is below the residual's size; a much larger
 /// one comes from columns learnt in another contact state (a wheel lifting off, a flange
-/// striking), which extrapolate wildly: ten times let such an update throw a 60 kN wheel
-/// load to 1 MN and the step never recovered, twice keeps it in check.
+/// striking), which extrapolate wildly: a larger bound lets such an update throw a 60 kN
+/// wheel load to the order of 1 MN, from which the step does not recover.
 const MAX_GAIN: f64 = 2.0;
 
 /// Decay of the diagonal model's secant sums per new column: about the last twenty

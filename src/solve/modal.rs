@@ -9,7 +9,7 @@
 //! * Method: spectrum slicing with block shift-invert Lanczos on the sparse LDLᵀ
 //!   factorisation of `K − σM` ([`crate::solve::eigen::slicing`]); a dense reduction for
 //!   small models ([`crate::solve::eigen::dense`]). Modes are mass-normalised: `xᵀ M x = 1`.
-//! * Completeness: every window of the spectrum is proved complete by a Sturm count
+//! * Completeness: every window of the spectrum is checked complete by a Sturm count
 //!   (negative pivots of `K − σM` = number of eigenvalues below σ), and a final count just
 //!   above the highest returned frequency is reported in [`SturmCheck`].
 //! * Massless DOFs (nodes with springs only) give infinite eigenvalues that shift-invert
@@ -139,7 +139,7 @@ pub struct SturmCheck {
 }
 
 impl SturmCheck {
-    /// Does the count prove that no mode was missed?
+    /// Does the count confirm that no mode was missed?
     pub fn passed(&self) -> bool {
         self.sturm_count == self.returned
     }
@@ -392,7 +392,7 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
     }
     let in_range = |l: f64| l >= lambda_lo && lambda_hi.is_none_or(|h| l <= h);
     // Eigenpairs (ascending), and an eigenvalue known to lie above the last one kept (or
-    // the end of the range proved complete), for the final Sturm check.
+    // the end of the range checked complete), for the final Sturm check.
     let (mut pairs, above) = match method {
         Method::Dense | Method::Auto => {
             let ks = SymCsc::from_upper(n, &asm.col_ptr, &asm.row_idx, &k);

@@ -542,6 +542,11 @@ pub struct Newmark<'m> {
     pub stats: RunStats,
     /// Load changes pushed by an interaction in one iteration.
     changes: Vec<(usize, NodeVec)>,
+    /// Equations without mass (their count, and the first).
+    massless: (usize, usize),
+    /// The most compressed cable segment that may carry compression: (element, force,
+    /// time), and when compression first appeared.
+    compressed: Option<(usize, f64, f64, f64)>,
 }
 
 impl<'m> Newmark<'m> {
@@ -615,6 +620,8 @@ impl<'m> Newmark<'m> {
                 ..RunStats::default()
             },
             changes: Vec::with_capacity(256),
+            massless: (0, 0),
+            compressed: None,
             asm,
         };
         // Initial displacement (as an increment; rotations as spins) and velocity.
@@ -648,6 +655,11 @@ impl<'m> Newmark<'m> {
         }
         // Constant matrices at the start state.
         nm.asm.mass(model, &state, &mut nm.mass);
+        for q in (0..neq).rev() {
+            if nm.mass[nm.asm.diag_slot(q)] == 0.0 {
+                nm.massless = (nm.massless.0 + 1, q);
+            }
+        }
         nm.asm.damping(model, &state, &mut nm.damp);
         let (a0, a1) = opts.damping.coefficients()?;
         if a0 != 0.0 || a1 != 0.0 {
@@ -757,6 +769,33 @@ impl<'m> Newmark<'m> {
     /// The damping matrix (upper triangle).
     pub fn damping_matrix(&self) -> &[f64] {
         &self.damp
+    }
+
+    /// Warnings on the run so far: equations without mass (their accelerations come from
+    /// the Newmark relations alone and swing from step to step, undamped by average
+    /// acceleration), and cables built with `slack: false` that went into compression.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.massless.0 > 0 {
+            let (node, dof) = self.asm.dofs.describe(self.massless.1);
+            out.push(format!(
+                "transient: {} equations have no mass (the first: node {node} {dof}); their accelerations follow from the Newmark relations alone and swing from step to step: give them mass, or damp them numerically with HHT (alpha < 0)",
+                self.massless.0
+            ));
+        }
+        if let Some((e, p, t, first)) = self.compressed {
+            let (stay, seg) = self
+                .model
+                .stays
+                .iter()
+                .enumerate()
+                .find_map(|(i, s)| s.elements.iter().position(|&x| x == e).map(|k| (i, k)))
+                .unwrap_or((0, 0));
+            out.push(format!(
+                "transient: cable {stay} segment {seg} carried compression, {p:.4e} N at t = {t:.4} s (compression in cables built with slack: false from t = {first:.4} s); a real stay would hang slack"
+            ));
+        }
+        out
     }
 
     /// The moving load bound to the model, if any.
@@ -1035,7 +1074,13 @@ impl<'m> Newmark<'m> {
 
     /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
     fn commit(&mut self, ts: &mut TransientState, t1: f64) {
-        let _ = commit_cables(self.model, &mut ts.state);
+        if let Some((e, p)) = commit_cables(self.model, &mut ts.state) {
+            match &mut self.compressed {
+                None => self.compressed = Some((e, p, t1, t1)),
+                Some(c) if p < c.1 => (c.0, c.1, c.2) = (e, p, t1),
+                Some(_) => {}
+            }
+        }
         copy_state(&mut self.committed, &ts.state);
         self.vel0.copy_from_slice(&ts.vel);
         self.acc0.copy_from_slice(&ts.acc);
@@ -1255,5 +1300,9 @@ pub fn transient(
         "transient: done, {} steps, {} iterations, {} factorisations, {:.2} s",
         nm.stats.steps, nm.stats.iterations, nm.stats.factorizations, nm.stats.wall_time
     ));
-    rec.finish(nm.stats, ts)
+    let warnings = nm.warnings();
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(rec.finish(nm.stats, ts)?.with_warnings(warnings))
 }

@@ -1,6 +1,6 @@
 //! Track irregularity spectra and samples.
 //!
-//! Spectra (reference.md §4, with sources): FRA/AAR classes 1–6 (5 and 6 verified against
+//! Spectra (forms as given in ORVD's track-irregularity notes): FRA/AAR classes 1–6 (5 and 6 verified against
 //! a published band RMS; 1–4 are standard literature values not found in a readable
 //! source and are marked unverified), the German high- and low-interference spectra, and
 //! the Chinese high-speed (ballastless) and main-line (ballasted) fits. All are converted

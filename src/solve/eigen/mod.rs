@@ -4,7 +4,7 @@
 //! * [`lanczos`]: block shift-invert Lanczos with full reorthogonalisation in the
 //!   M-inner product, on the sparse LDLᵀ factorisation of `K − σM`;
 //! * [`slicing`]: spectrum slicing with that Lanczos: several shifts, each window of the
-//!   spectrum proved complete by Sturm counts (negative pivots of `K − σM`);
+//!   spectrum checked complete by Sturm counts (negative pivots of `K − σM`);
 //! * [`dense`]: the whole spectrum of a small model from a dense Cholesky reduction.
 //!
 //! All of them return mass-normalised eigenvectors (`xᵀ M x = 1`) with their `M x`.

@@ -1,5 +1,7 @@
 //! Spectrum slicing: many eigenpairs of `K x = λ M x` from several shifted block
-//! Lanczos runs, each window of the spectrum proved complete by a Sturm count.
+//! Lanczos runs, each window of the spectrum checked complete by a Sturm count — a check,
+//! not a proof: the LDLᵀ does not pivot (see [`Pencil::factor_at`] for how a doubtful
+//! pivot is handled).
 //!
 //! Sylvester's law of inertia: with K positive definite and M semi-definite, the number of
 //! negative pivots of the LDLᵀ factorisation of `K − σM` equals the number of (finite)
@@ -57,7 +59,7 @@ pub struct SliceReport {
     pub basis_vectors: usize,
     /// Lanczos restarts made to complete a window.
     pub restarts: usize,
-    /// Upper end λ of the last window proved complete.
+    /// Upper end λ of the last window checked complete.
     pub lambda_verified: f64,
     /// Sturm count `N` at that point.
     pub count_verified: usize,
@@ -186,7 +188,7 @@ enum Source {
     Locked(usize),
 }
 
-/// The lowest eigenpairs above `opts.lambda_lo`, ascending and proved complete by Sturm
+/// The lowest eigenpairs above `opts.lambda_lo`, ascending and checked complete by Sturm
 /// counts: at least `opts.count` of them (whole windows are returned, so a few more may
 /// come), or all up to the first window end beyond `lambda_hi`. `f_shift` and `f_count` are two factorisations of the
 /// pencil's pattern (one holds the Lanczos shift while the other counts).
@@ -468,7 +470,7 @@ mod tests {
     }
 
     /// Requirement: eigenvalues of multiplicity larger than the block size (12 copies,
-    /// block 4) and a massless DOF are all found over several windows, each proved by its
+    /// block 4) and a massless DOF are all found over several windows, each checked by its
     /// Sturm count; the vectors are M-orthonormal.
     #[test]
     fn multiple_eigenvalues_beyond_the_block_size_are_all_found() {
