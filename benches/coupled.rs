@@ -10,7 +10,7 @@
 //! `m.passage` starts it by default: its first axle at the start of the bridge, the rest
 //! of it on the approach track, standing in static equilibrium with the track.
 //!
-//! * **coupled**: the loop of `solve::coupled::passage` (`TrainOnRails::new`, `rest`,
+//! * **coupled**: the loop of `analysis::passage::passage` (`TrainOnRails::new`, `rest`,
 //!   `Newmark::with_load`, `Newmark::step_coupled`), worn wheels on CHN60 rails, the
 //!   default coupling tolerances of `m.passage` (tol_wheel 1e-4, tol_rail 1e-7 m).
 //! * **plain**: `Newmark::step` with the train's static axle loads as a `MovingLoad` on the
@@ -36,6 +36,7 @@
 
 mod common;
 
+use stayrail::analysis::passage::{PassageOptions, Rails, TrainOnRails};
 use stayrail::contact::profile::{RailProfile, WheelProfile};
 use stayrail::contact::{ContactModel, ContactParams};
 use stayrail::model::Model;
@@ -43,7 +44,6 @@ use stayrail::script::railway::Vehicle;
 use stayrail::script::{create_engine, ScriptEnv};
 use stayrail::solve::assembly::{Assembler, NodeVec};
 use stayrail::solve::beamline::BeamLine;
-use stayrail::solve::coupled::{PassageOptions, Rails, TrainOnRails};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{
     Coupling, Damping, Interaction, Newmark, TransientOptions, TransientState,

@@ -6,13 +6,13 @@
 //! model and own only workspace), `plot` draws PNG reports, and `script` is the only place
 //! that knows Rhai.
 
+pub mod analysis;
 pub mod contact;
 pub mod error;
 pub mod interrupt;
 pub mod model;
 pub mod output;
 pub mod plot;
-pub mod repl;
 pub mod results;
 pub mod script;
 pub mod solve;

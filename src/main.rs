@@ -1,5 +1,7 @@
 //! The `stayrail` command: a REPL, a script runner and the function reference.
 
+mod repl;
+
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -47,6 +49,6 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
-        None => stayrail::repl::run(),
+        None => repl::run(),
     }
 }

@@ -7,9 +7,6 @@
 //! (evaluate with a kept scope; format an error with the source line and a caret; format a
 //! value). [`run`] wires them to the terminal.
 
-use crate::interrupt;
-use crate::script::run::{innermost, module_file, module_of};
-use crate::script::{create_engine, ScriptEnv};
 use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope, AST};
 use rustyline::completion::Completer;
 use rustyline::error::ReadlineError;
@@ -18,6 +15,9 @@ use rustyline::hint::Hinter;
 use rustyline::history::DefaultHistory;
 use rustyline::validate::{ValidationContext, ValidationResult, Validator};
 use rustyline::{CompletionType, Config, Context, Editor};
+use stayrail::interrupt;
+use stayrail::script::run::{innermost, module_file, module_of};
+use stayrail::script::{create_engine, ScriptEnv};
 use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -497,6 +497,40 @@ pub fn run() -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
+    use std::time::Duration;
+
+    /// The interrupt flag is process-wide: the test that raises it runs alone, the others
+    /// together.
+    static SERIAL: RwLock<()> = RwLock::new(());
+
+    fn shared() -> RwLockReadGuard<'static, ()> {
+        SERIAL.read().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn exclusive() -> RwLockWriteGuard<'static, ()> {
+        SERIAL.write().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Requirement: Ctrl-C during an evaluation (the handler sets the process-wide
+    /// interrupt flag) stops the running input, and the session stays usable.
+    #[test]
+    fn an_interrupt_stops_a_running_input_and_keeps_the_scope() {
+        let _alone = exclusive();
+        let out = std::env::temp_dir().join(format!("stayrail-interrupt-{}", std::process::id()));
+        let mut s = Session::new(ScriptEnv::new(out, None));
+        assert!(s.eval("let i = 0;").unwrap().is_unit());
+        let stopper = std::thread::spawn(|| {
+            std::thread::sleep(Duration::from_millis(200));
+            interrupt::request();
+        });
+        let src = "loop { i += 1; }";
+        let err = s.eval(src).unwrap_err();
+        stopper.join().unwrap();
+        assert_eq!(s.describe(src, &err), "interrupted by the user");
+        interrupt::clear();
+        assert!(s.eval("i > 0").unwrap().as_bool().unwrap());
+    }
 
     fn session() -> Session {
         let out = std::env::temp_dir().join(format!("stayrail-repl-{}", std::process::id()));
@@ -522,6 +556,7 @@ mod tests {
 
     #[test]
     fn the_scope_is_kept_across_inputs() {
+        let _serial = shared();
         let mut s = session();
         assert!(ok(&mut s, "let a = 2;").is_unit());
         assert_eq!(ok(&mut s, "a * 3").as_int().unwrap(), 6);
@@ -554,6 +589,7 @@ mod tests {
 
     #[test]
     fn errors_show_the_line_and_a_caret() {
+        let _serial = shared();
         let mut s = session();
         assert_eq!(
             err(&mut s, "let x = 1;\nlet y = x + nope(2);"),
@@ -590,6 +626,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("stayrail-repl-mod-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("units.rhai"), "fn speed(v) {\n    kmh(v)\n}\n").unwrap();
+        let _serial = shared();
         let mut s = Session::new(ScriptEnv::new(dir.join("out"), Some(dir.clone())));
         let e = err(&mut s, "import \"units\" as u; u::speed(\"x\")");
         assert_eq!(
@@ -651,6 +688,7 @@ mod tests {
 
     #[test]
     fn completion_offers_functions_keywords_and_methods() {
+        let _serial = shared();
         let s = session();
         let names = s.names();
         assert_eq!(
@@ -674,6 +712,7 @@ mod tests {
 
     #[test]
     fn values_are_shown_as_print_shows_them() {
+        let _serial = shared();
         let mut s = session();
         let show = |s: &mut Session, src: &str| {
             let v = ok(s, src);

@@ -1,6 +1,7 @@
 //! Verification of the transient solver (Newmark-β / HHT-α with Newton iterations).
 //! Every reference value is computed here from its formula, never from stayrail's output.
 
+use stayrail::analysis::transient::transient;
 use stayrail::model::cable::StaySpec;
 use stayrail::model::element::beam;
 use stayrail::model::element::vec3::{mat_mul, M3};
@@ -8,7 +9,7 @@ use stayrail::model::{ElementDef, Material, Model, Section};
 use stayrail::results::RecordSpec;
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{
-    transient, Damping, DampingRegion, Initial, Newmark, NodeValue, TimeLoad, TransientOptions,
+    Damping, DampingRegion, Initial, Newmark, NodeValue, TimeLoad, TransientOptions,
 };
 use stayrail::solve::statics::{external_load, StaticSolver, StaticsOptions};
 use stayrail::solve::State;

@@ -2,7 +2,7 @@
 //! contact ellipse) saturated by Shen–Hedrick–Elkins. Tables and formulas: Kalker (1990), Table E.3, as
 //! tabulated in CONTACT and ORVD; C33 from VTCM.
 
-use super::hertz::interp;
+use super::table::interp;
 use std::f64::consts::PI;
 
 /// a/b axis of the Kalker tables (a/b = 0.1…1, then b/a = 0.9…0.1).

@@ -207,9 +207,9 @@ impl ContactModel {
         }
         for k in 0..=m {
             let y = y0 + k as f64 * dy;
-            rz.push(hertz::interp(&yy, &zz, y));
-            rs.push(hertz::interp(&yy, &sl, y));
-            rk.push(hertz::interp(&yy, &cu, y));
+            rz.push(super::table::interp(&yy, &zz, y));
+            rs.push(super::table::interp(&yy, &sl, y));
+            rk.push(super::table::interp(&yy, &cu, y));
         }
         let (tg, hg) = rail.gauge_point;
         let rail_offset = p.gauge / 2.0 - (tg * cg - hg * sg);

@@ -4,6 +4,7 @@
 //! in VTCM (`physics_modules/wheel_rail_contact.py` of the VTCM_simulation repository).
 
 use super::profile::TreadKind;
+use super::table::interp;
 
 /// Normal force N (N) for normal compression `delta` (m) and contact constant `g`
 /// (m/N^(2/3)): N = (δ/G)^1.5 for δ > 0, else 0 (the wheel has left the rail).
@@ -27,20 +28,6 @@ pub fn zhai_constant(kind: TreadKind, r: f64) -> f64 {
         TreadKind::Conical => 4.57e-8 * r.powf(-0.149),
         TreadKind::Worn => 3.86e-8 * r.powf(-0.115),
     }
-}
-
-/// Linear interpolation in a table with increasing abscissae (clamped at the ends).
-pub(crate) fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
-    if x <= xs[0] {
-        return ys[0];
-    }
-    let n = xs.len();
-    if x >= xs[n - 1] {
-        return ys[n - 1];
-    }
-    let i = xs.partition_point(|&v| v <= x) - 1;
-    let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
-    ys[i] + t * (ys[i + 1] - ys[i])
 }
 
 /// θ (deg) of Hertz's r(θ) coefficient table (VTCM `calc_Gwr`, table G8).

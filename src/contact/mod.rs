@@ -11,6 +11,7 @@ pub mod creep;
 pub mod geometry;
 pub mod hertz;
 pub mod profile;
+pub(crate) mod table;
 
 pub use geometry::{ContactModel, ContactParams, HertzConstant};
 

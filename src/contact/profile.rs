@@ -154,7 +154,7 @@ impl WheelProfile {
 
     /// The same shape with radius `r0` at the tape circle (s = 0): every radius shifted.
     pub fn with_radius(&self, r0: f64) -> Result<Self> {
-        let at0 = super::hertz::interp(&self.s, &self.r, 0.0);
+        let at0 = super::table::interp(&self.s, &self.r, 0.0);
         let r = self.r.iter().map(|r| r + r0 - at0).collect();
         Self::from_points(&self.name, self.s.clone(), r, self.flange_split, self.kind)
     }

@@ -15,6 +15,7 @@ use crate::model::{Model, DOF_NAMES};
 use crate::output::tmp_path;
 use crate::solve::assembly::Assembler;
 use crate::solve::dofs::{NodeDofs, NONE};
+pub use crate::solve::newmark::RunStats;
 use crate::solve::newmark::TransientState;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -80,25 +81,6 @@ pub struct RecordSpec {
     pub cables: Vec<usize>,
     /// The CSV file the records stream into.
     pub file: PathBuf,
-}
-
-/// What a run did.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct RunStats {
-    /// Time steps completed.
-    pub steps: usize,
-    /// Sub-steps completed (equals `steps` when no step was cut).
-    pub substeps: usize,
-    /// Step halvings made.
-    pub cuts: usize,
-    /// Newton iterations (linear solves), those of failed attempts included.
-    pub iterations: usize,
-    /// Numeric factorisations.
-    pub factorizations: usize,
-    /// Wall time of the run (s).
-    pub wall_time: f64,
-    /// Number of equations.
-    pub dofs: usize,
 }
 
 /// Minimum and maximum of every node's six displacements over the run (rotations as

@@ -7,8 +7,8 @@ use super::railway::{contact_models, history, irregularity_opt, peak_of, sperlin
 use super::track_api::TrackRef;
 use super::transient_api::{damping, integrator, record_spec, HistoryRef};
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
+use crate::analysis::passage::{passage, Passage, PassageOptions, Rails};
 use crate::results::{dof_index, Quantity};
-use crate::solve::coupled::{passage, Passage, PassageOptions, Rails};
 use crate::solve::newmark::TransientOptions;
 use crate::train::Train;
 use crate::{Error, Result};

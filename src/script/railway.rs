@@ -821,7 +821,7 @@ print(w.radius(0.01));"#,
     )
     .register_into_engine(api.engine, |w: &mut WheelProfile, s: Dynamic| -> Rr<f64> {
         let s = finite(&s, "radius: s").rhai()?;
-        Ok(crate::contact::hertz::interp(&w.s, &w.r, s))
+        Ok(crate::contact::table::interp(&w.s, &w.r, s))
     });
 
     api.reg(
@@ -854,7 +854,7 @@ print(r.height(0.02));"#,
     )
     .register_into_engine(api.engine, |r: &mut RailProfile, t: Dynamic| -> Rr<f64> {
         let t = finite(&t, "height: t").rhai()?;
-        Ok(crate::contact::hertz::interp(&r.t, &r.h, t))
+        Ok(crate::contact::table::interp(&r.t, &r.h, t))
     });
 
     api.reg(

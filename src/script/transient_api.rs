@@ -5,12 +5,13 @@
 use super::model_api::{ModelRef, Session};
 use super::opts::{index, indices, nums, to_array, Opts};
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
+use crate::analysis::transient::transient;
 use crate::output;
 use crate::plot::{line_chart, Chart, Series};
 use crate::results::{dof_index, History, Quantity, RecordSpec};
 use crate::solve::moving::{AxleLoads, MovingLoad};
 use crate::solve::newmark::{
-    transient, Damping, DampingRegion, Initial, NewtonMode, NodeValue, TimeLoad, TransientOptions,
+    Damping, DampingRegion, Initial, NewtonMode, NodeValue, TimeLoad, TransientOptions,
 };
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};

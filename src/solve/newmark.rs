@@ -57,8 +57,8 @@
 //! record })` maps onto [`TransientOptions`] (`damping: #{zeta, f1, f2}` →
 //! [`Damping::Ratio`], `#{a0, a1}` → [`Damping::Rayleigh`]; `moving` →
 //! [`MovingLoad`]; `loads` → [`TimeLoad`]s; `initial` → [`Initial`]) and
-//! [`crate::results::RecordSpec`]; [`transient`] runs it and returns the
-//! [`crate::results::History`] that the history methods read.
+//! [`crate::results::RecordSpec`]; [`crate::analysis::transient::transient`] runs it and
+//! returns the [`crate::results::History`] that the history methods read.
 
 use super::assembly::{Assembler, NodeVec};
 use super::dofs::{NodeDofs, NONE};
@@ -71,10 +71,8 @@ use super::statics::{commit_cables, external_load, model_size};
 /// switching, after which an interaction reports [`Coupling::Stalled`].
 pub const STALL_TRIALS: usize = 3;
 use crate::model::{Model, DOF_NAMES};
-use crate::results::{History, Progress, RecordSpec, Recorder, RunStats};
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// Damping of a transient analysis (added to the spring dashpots, which always act).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -422,6 +420,25 @@ impl TransientOptions {
         self.damping_on.check(model)?;
         Ok(())
     }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct RunStats {
+    /// Time steps completed.
+    pub steps: usize,
+    /// Sub-steps completed (equals `steps` when no step was cut).
+    pub substeps: usize,
+    /// Step halvings made.
+    pub cuts: usize,
+    /// Newton iterations (linear solves), those of failed attempts included.
+    pub iterations: usize,
+    /// Numeric factorisations.
+    pub factorizations: usize,
+    /// Wall time of the run (s).
+    pub wall_time: f64,
+    /// Number of equations.
+    pub dofs: usize,
 }
 
 /// The state of a transient run: displacements, rotations and committed element states,
@@ -1265,44 +1282,4 @@ fn copy_state(dst: &mut State, src: &State) {
 
 fn norm2(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
-}
-
-/// Run a transient analysis of `model` from `start` for `opts.duration`, recording as
-/// `record` asks (streamed to `record.file`), and return the history handle.
-pub fn transient(
-    model: &Model,
-    start: &State,
-    opts: &TransientOptions,
-    record: &RecordSpec,
-) -> Result<History> {
-    let wall = Instant::now();
-    let (mut nm, mut ts) = Newmark::new(model, start, opts)?;
-    let steps = opts.steps();
-    let mut rec = Recorder::new(model, record)?;
-    let mut progress = Progress::new(opts.progress, steps, opts.dt);
-    progress.stage(&format!(
-        "transient: {steps} steps of {} s, {} equations",
-        opts.dt,
-        nm.asm.neq()
-    ));
-    rec.record(&nm.asm, &ts)?;
-    for _ in 0..steps {
-        if let Err(e) = nm.step(&mut ts) {
-            progress.clear();
-            return Err(e);
-        }
-        rec.record(&nm.asm, &ts)?;
-        progress.update(ts.step, ts.time);
-    }
-    nm.stats.wall_time = wall.elapsed().as_secs_f64();
-    progress.clear();
-    progress.stage(&format!(
-        "transient: done, {} steps, {} iterations, {} factorisations, {:.2} s",
-        nm.stats.steps, nm.stats.iterations, nm.stats.factorizations, nm.stats.wall_time
-    ));
-    let warnings = nm.warnings();
-    for w in &warnings {
-        eprintln!("warning: {w}");
-    }
-    Ok(rec.finish(nm.stats, ts)?.with_warnings(warnings))
 }

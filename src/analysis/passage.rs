@@ -50,17 +50,17 @@
 //! wheel loads, the vehicles rest again on the deflected rails, and so on until the wheel
 //! loads change by less than the tolerance. The run then starts with zero accelerations.
 
-use super::assembly::{Assembler, NodeVec};
-use super::beamline::{BeamLine, PointMap};
-use super::iqn::Iqn;
-use super::newmark::{
-    Coupling, Interaction, Newmark, TransientOptions, TransientState, STALL_TRIALS,
-};
-use super::state::State;
-use super::statics::{StaticSolver, StaticsOptions};
 use crate::contact::{ContactModel, RailState};
 use crate::model::Model;
 use crate::results::{History, Progress, RecordSpec, Recorder, RunStats};
+use crate::solve::assembly::{Assembler, NodeVec};
+use crate::solve::beamline::{BeamLine, PointMap};
+use crate::solve::iqn::Iqn;
+use crate::solve::newmark::{
+    Coupling, Interaction, Newmark, TransientOptions, TransientState, STALL_TRIALS,
+};
+use crate::solve::state::State;
+use crate::solve::statics::{StaticSolver, StaticsOptions};
 use crate::track::deck::Track;
 use crate::track::irregularity::Irregularity;
 use crate::train::dynamics::{TrainDynamics, NWHEELS};
