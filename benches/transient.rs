@@ -16,6 +16,7 @@
 mod common;
 
 use serde_json::json;
+use stayrail::model::element::{beam::Beam, cable::CableSegment};
 use stayrail::model::{ElementDef, Model};
 use stayrail::results::{RecordSpec, Recorder};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
@@ -66,12 +67,12 @@ fn export(b: &Bridge, opts: &TransientOptions, a: (f64, f64), steps: usize, path
     let mut cables = Vec::new();
     for (id, e) in m.elements.iter().enumerate() {
         match e {
-            ElementDef::Beam {
+            ElementDef::Beam(Beam {
                 nodes,
                 material,
                 section,
                 frame,
-            } => {
+            }) => {
                 rotational[nodes[0]] = true;
                 rotational[nodes[1]] = true;
                 let mt = &m.materials[*material];
@@ -82,14 +83,14 @@ fn export(b: &Bridge, opts: &TransientOptions, a: (f64, f64), steps: usize, path
                     "vecxz": [frame[0][2], frame[1][2], frame[2][2]],
                 }));
             }
-            ElementDef::Cable { nodes, stay } => {
+            ElementDef::Cable(CableSegment { nodes, stay }) => {
                 let s = &m.stays[*stay];
                 cables.push(json!({
                     "nodes": nodes, "E": s.e, "A": s.area, "mass": s.rho * s.area,
                     "P0": s.tension,
                 }));
             }
-            ElementDef::Spring { .. } => {}
+            ElementDef::Spring(_) => {}
         }
     }
     let moving = opts.moving.as_ref().unwrap();

@@ -4,12 +4,13 @@
 //! solver's own report.
 
 use stayrail::model::cable::StaySpec;
+use stayrail::model::element::ElementState;
 use stayrail::model::{Material, Model, Section};
 use stayrail::solve::assembly::Assembler;
 use stayrail::solve::eigen::SymCsc;
 use stayrail::solve::linear::Factor;
 use stayrail::solve::modal::{self, Method, ModalOptions, ModeKind, Modes};
-use stayrail::solve::statics::{StaticSolver, StaticsOptions};
+use stayrail::solve::statics::{segment_force, StaticSolver, StaticsOptions};
 use stayrail::solve::State;
 use stayrail::Error;
 use std::f64::consts::PI;
@@ -240,7 +241,7 @@ fn sagged_cable(a: [f64; 3], b: [f64; 3], t0: f64, segs: usize) -> (Model, State
         )
         .unwrap();
     let mid = m.stays[c].elements[segs / 2];
-    let t = state.cable[mid].force;
+    let t = segment_force(&m, &state, mid);
     (m, state, nodes[1..segs].to_vec(), t)
 }
 
@@ -514,7 +515,7 @@ fn cable_stayed_modes_are_complete_and_classified() {
     let t: f64 = stay
         .elements
         .iter()
-        .map(|&e| state.cable[e].force)
+        .map(|&e| segment_force(&model, &state, e))
         .sum::<f64>()
         / stay.elements.len() as f64;
     let (a, b) = (stay.nodes[0], *stay.nodes.last().unwrap());
@@ -715,7 +716,9 @@ fn unstable_state_is_refused() {
     // Stable with the tension; unstable once the segment is pushed to −1 MN
     // (transverse stiffness 1e3 − 1e6/10 < 0).
     assert!(modal::modes(&m, &state, &opts(2, Method::Dense)).is_ok());
-    state.cable[0].force = -1e6;
+    if let ElementState::Cable(c) = &mut state.elements[0] {
+        c.force = -1e6;
+    }
     match modal::modes(&m, &state, &opts(2, Method::Dense)) {
         Err(Error::Input(msg)) => {
             println!("{msg}");

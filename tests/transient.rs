@@ -3,8 +3,9 @@
 
 use stayrail::analysis::transient::transient;
 use stayrail::model::cable::StaySpec;
-use stayrail::model::element::beam;
+use stayrail::model::element::cable::CableSegment;
 use stayrail::model::element::vec3::{mat_mul, M3};
+use stayrail::model::element::{beam, ElementState};
 use stayrail::model::{ElementDef, Material, Model, Section};
 use stayrail::results::RecordSpec;
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
@@ -391,12 +392,12 @@ fn strain_energy(md: &Model, st: &State, refs: &State) -> f64 {
     let mut u = 0.0;
     for (id, e) in md.elements.iter().enumerate() {
         match e {
-            ElementDef::Beam {
+            ElementDef::Beam(beam::Beam {
                 nodes: [a, b],
                 material,
                 section,
                 frame,
-            } => {
+            }) => {
                 let l0 = md.length(e);
                 let p = md.beam_props(*material, *section, l0);
                 let g = beam::BeamGeom {
@@ -425,20 +426,22 @@ fn strain_energy(md: &Model, st: &State, refs: &State) -> f64 {
                     u += k * (2.0 * t1 * t1 + 2.0 * t1 * t2 + 2.0 * t2 * t2);
                 }
             }
-            ElementDef::Cable {
+            ElementDef::Cable(CableSegment {
                 nodes: [a, b],
                 stay,
-            } => {
+            }) => {
                 let s = &md.stays[*stay];
                 let ka = s.e * s.area / md.length(e);
                 let (d0, du) = st.chord(md, *a, *b);
                 let (_, elongation) =
                     stayrail::model::element::cable::length_and_elongation(&d0, &du);
-                let c = &refs.cable[id];
+                let ElementState::Cable(c) = refs.elements[id] else {
+                    unreachable!("a cable segment's state")
+                };
                 let dl = elongation - c.elongation;
                 u += c.force * dl + 0.5 * ka * dl * dl;
             }
-            ElementDef::Spring { .. } => unreachable!("no springs in this model"),
+            ElementDef::Spring(_) => unreachable!("no springs in this model"),
         }
     }
     u
@@ -729,8 +732,12 @@ fn history_reads_back_records_and_envelopes() {
     assert!((uz[30] - last.state.u[mid][2]).abs() <= 1e-12 * uz[30].abs());
     let seg = md.stays[1].elements[2];
     let tension = h.tension(1, 2).unwrap();
-    assert_eq!(tension[0], st.cable[seg].force);
-    assert_eq!(tension[30], last.state.cable[seg].force);
+    let committed = |s: &State| match s.elements[seg] {
+        ElementState::Cable(c) => c.force,
+        ElementState::None => f64::NAN,
+    };
+    assert_eq!(tension[0], committed(&st));
+    assert_eq!(tension[30], committed(&last.state));
     let (lo, hi) = h.envelope(2).unwrap();
     assert_eq!(lo.len(), md.nodes.len());
     let umin = uz.iter().copied().fold(f64::INFINITY, f64::min);

@@ -8,7 +8,7 @@
 //! and `m.shape(...)` (the zero-displacement method) adjusts P0 so that the deck anchors end
 //! where they were built.
 
-use super::element::cable::ernst_modulus;
+use super::element::cable::{ernst_modulus, CableSegment};
 use super::{ElementDef, Model, Stay};
 use crate::{Error, Result};
 
@@ -79,10 +79,10 @@ impl Model {
         nodes.push(b);
         let mut elements = Vec::with_capacity(s.segments);
         for w in nodes.windows(2) {
-            self.elements.push(ElementDef::Cable {
+            self.elements.push(ElementDef::Cable(CableSegment {
                 nodes: [w[0], w[1]],
                 stay: id,
-            });
+            }));
             elements.push(self.elements.len() - 1);
         }
         self.stays.push(Stay {

@@ -6,9 +6,11 @@ pub mod cable;
 pub mod element;
 
 use crate::{Error, Result};
-use element::beam;
-use element::cable::CableProps;
-use element::vec3::{norm, sub, M3};
+use element::beam::{self, Beam};
+use element::cable::{CableProps, CableSegment};
+use element::spring::Spring;
+use element::vec3::{norm, sub};
+use element::Element;
 use serde::{Deserialize, Serialize};
 
 /// Names of the six node directions, in DOF order.
@@ -87,55 +89,35 @@ fn intern<T: PartialEq + Copy>(list: &mut Vec<T>, x: T) -> usize {
     }
 }
 
-/// One element of the model.
+/// One element of the model: its definition, whose [`Element`] answers the solvers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ElementDef {
     /// A corotational beam-column.
-    Beam {
-        /// End nodes.
-        nodes: [usize; 2],
-        /// Material id.
-        material: usize,
-        /// Section id.
-        section: usize,
-        /// Initial element frame (columns: local x, y, z).
-        frame: M3<f64>,
-    },
+    Beam(Beam),
     /// One segment of a stay cable.
-    Cable {
-        /// End nodes.
-        nodes: [usize; 2],
-        /// Stay the segment belongs to.
-        stay: usize,
-    },
+    Cable(CableSegment),
     /// A spring–dashpot in three global directions.
-    Spring {
-        /// End nodes.
-        nodes: [usize; 2],
-        /// Stiffness kx, ky, kz (N/m).
-        k: [f64; 3],
-        /// Damping cx, cy, cz (N·s/m).
-        c: [f64; 3],
-    },
+    Spring(Spring),
 }
 
 impl ElementDef {
+    /// The element behind the definition: the one place that knows every kind.
+    pub fn element(&self) -> &dyn Element {
+        match self {
+            ElementDef::Beam(e) => e,
+            ElementDef::Cable(e) => e,
+            ElementDef::Spring(e) => e,
+        }
+    }
+
     /// The element's end nodes.
     pub fn nodes(&self) -> [usize; 2] {
-        match self {
-            ElementDef::Beam { nodes, .. }
-            | ElementDef::Cable { nodes, .. }
-            | ElementDef::Spring { nodes, .. } => *nodes,
-        }
+        self.element().nodes()
     }
 
     /// Kind name for messages.
     pub fn kind(&self) -> &'static str {
-        match self {
-            ElementDef::Beam { .. } => "beam",
-            ElementDef::Cable { .. } => "cable segment",
-            ElementDef::Spring { .. } => "spring",
-        }
+        self.element().kind()
     }
 }
 
@@ -326,12 +308,12 @@ impl Model {
                 "beam: 'up' {up:?} is parallel to the beam from node {a} to node {b}"
             ))
         })?;
-        self.elements.push(ElementDef::Beam {
+        self.elements.push(ElementDef::Beam(Beam {
             nodes: [a, b],
             material,
             section,
             frame,
-        });
+        }));
         Ok(self.elements.len() - 1)
     }
 
@@ -340,12 +322,12 @@ impl Model {
     /// at the first new node, and the remaining pieces are appended with the same material,
     /// section and frame. Returns the node ids along the beam, both ends included.
     pub fn split_beam(&mut self, e: usize, at: &[f64]) -> Result<Vec<usize>> {
-        let Some(ElementDef::Beam {
+        let Some(ElementDef::Beam(Beam {
             nodes: [a, b],
             material,
             section,
             frame,
-        }) = self.elements.get(e).cloned()
+        })) = self.elements.get(e).cloned()
         else {
             return Err(Error::input(format!("split: element {e} is not a beam")));
         };
@@ -365,12 +347,12 @@ impl Model {
         }
         chain.push(b);
         for (k, w) in chain.windows(2).enumerate() {
-            let piece = ElementDef::Beam {
+            let piece = ElementDef::Beam(Beam {
                 nodes: [w[0], w[1]],
                 material,
                 section,
                 frame,
-            };
+            });
             if k == 0 {
                 self.elements[e] = piece;
             } else {
@@ -395,11 +377,11 @@ impl Model {
         for (i, n) in ["cx", "cy", "cz"].iter().enumerate() {
             nonneg("spring", n, c[i])?;
         }
-        self.elements.push(ElementDef::Spring {
+        self.elements.push(ElementDef::Spring(Spring {
             nodes: [a, b],
             k,
             c,
-        });
+        }));
         Ok(self.elements.len() - 1)
     }
 
@@ -494,25 +476,17 @@ impl Model {
 
     /// The length as built of an element.
     pub fn length(&self, e: &ElementDef) -> f64 {
-        let [a, b] = e.nodes();
+        self.length_between(e.nodes())
+    }
+
+    /// The distance as built between two nodes.
+    pub fn length_between(&self, [a, b]: [usize; 2]) -> f64 {
         norm(&sub(&self.nodes[b], &self.nodes[a]))
     }
 
     /// Mass per unit length of an element (kg/m; 0 for springs).
     pub fn element_mass_per_length(&self, e: &ElementDef) -> f64 {
-        match e {
-            ElementDef::Beam {
-                material, section, ..
-            } => {
-                let s = &self.sections[*section];
-                self.materials[*material].rho * s.a + s.extra_mass
-            }
-            ElementDef::Cable { stay, .. } => {
-                let s = &self.stays[*stay];
-                s.rho * s.area
-            }
-            ElementDef::Spring { .. } => 0.0,
-        }
+        e.element().mass_per_length(self)
     }
 
     /// Beam properties of element `e` (must be a beam).

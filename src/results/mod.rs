@@ -228,7 +228,10 @@ impl Recorder {
                 }
             }
             for &(e, slack) in &self.segments {
-                let p = st.cable[e].force;
+                let p = match st.elements[e] {
+                    crate::model::element::ElementState::Cable(c) => c.force,
+                    crate::model::element::ElementState::None => 0.0,
+                };
                 write!(self.out, ",{}", if slack { p.max(0.0) } else { p })?;
             }
             writeln!(self.out)

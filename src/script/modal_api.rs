@@ -128,7 +128,7 @@ fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Resu
         ..Series::default()
     };
     for e in &model.elements {
-        if matches!(e, ElementDef::Spring { .. }) {
+        if matches!(e, ElementDef::Spring(_)) {
             continue;
         }
         for n in e.nodes() {

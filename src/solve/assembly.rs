@@ -11,7 +11,6 @@
 use super::dofs::{DofMap, NodeDofs, NONE};
 use super::state::State;
 use crate::model::element::vec3::{mat_vec, M3};
-use crate::model::element::{beam, cable, spring};
 use crate::model::{ElementDef, Model};
 use crate::Result;
 use nalgebra::SMatrix;
@@ -57,14 +56,6 @@ pub struct Assembler {
     slots: Vec<usize>,
 }
 
-/// The local DOF count of an element: 12 for a beam, 6 otherwise.
-fn local_len(e: &ElementDef) -> usize {
-    match e {
-        ElementDef::Beam { .. } => 12,
-        _ => 6,
-    }
-}
-
 impl Assembler {
     /// Build the DOF map, the pattern and the scatter maps of `model`.
     pub fn new(model: &Model) -> Result<Self> {
@@ -95,7 +86,7 @@ impl Assembler {
                 }
             };
         for e in &model.elements {
-            let nd = if local_len(e) == 12 { 6 } else { 3 };
+            let nd = e.element().node_dofs();
             let mut local = Vec::with_capacity(12);
             let mut set = Vec::with_capacity(24);
             let mut slave = false;
@@ -288,7 +279,7 @@ impl Assembler {
 
     /// Add the local force `f` of the element with nodes `nodes` into node space.
     fn add_force(&self, e: &ElementDef, f: &[f64; 12], fnode: &mut [NodeVec]) {
-        let nd = if local_len(e) == 12 { 6 } else { 3 };
+        let nd = e.element().node_dofs();
         for (k, n) in e.nodes().into_iter().enumerate() {
             for d in 0..nd {
                 fnode[n][d] += f[k * nd + d];
@@ -413,33 +404,9 @@ impl Assembler {
                 continue;
             }
             m.fill(0.0);
-            let mu = model.element_mass_per_length(e);
-            let l = model.length(e);
-            match e {
-                ElementDef::Beam {
-                    nodes: [a, b],
-                    material,
-                    section,
-                    frame,
-                } => {
-                    let rho = model.materials[*material].rho;
-                    let s = &model.sections[*section];
-                    let g = beam::BeamGeom {
-                        x1: model.nodes[*a],
-                        x2: model.nodes[*b],
-                        r0: *frame,
-                    };
-                    // Non-structural mass adds translational inertia only.
-                    m = beam::mass_matrix(&g, l, mu, rho * s.iy, rho * s.iz, rho * s.ip);
-                }
-                ElementDef::Cable { .. } => {
-                    for i in 0..6 {
-                        m[(i, i)] = mu * l / 2.0;
-                    }
-                }
-                ElementDef::Spring { .. } => continue,
+            if e.element().mass(model, &mut m) {
+                self.scatter(&self.elems[id], state, &m, values);
             }
-            self.scatter(&self.elems[id], state, &m, values);
         }
         for (n, &mn) in model.mass.iter().enumerate() {
             if mn == 0.0 || keep.is_some_and(|(_, k)| !k[n]) {
@@ -453,19 +420,14 @@ impl Assembler {
         }
     }
 
-    /// Assemble the damping matrix of the spring dashpots (upper triangle, zeroed first).
-    /// Rayleigh damping is built by the transient solver from the mass and stiffness.
+    /// Assemble the damping matrix of the elements' own dashpots (upper triangle, zeroed
+    /// first). Rayleigh damping is built by the transient solver from the mass and
+    /// stiffness.
     pub fn damping(&self, model: &Model, state: &State, values: &mut [f64]) {
         values.fill(0.0);
         let mut c = SMatrix::<f64, 12, 12>::zeros();
         for (id, e) in model.elements.iter().enumerate() {
-            if let ElementDef::Spring { c: cs, .. } = e {
-                if cs.iter().all(|&x| x == 0.0) {
-                    continue;
-                }
-                c.fill(0.0);
-                c.fixed_view_mut::<6, 6>(0, 0)
-                    .copy_from(&spring::matrix(cs));
+            if e.element().damping(&mut c) {
                 self.scatter(&self.elems[id], state, &c, values);
             }
         }
@@ -609,63 +571,8 @@ pub fn element_response(
     f: &mut [f64; 12],
     k: Option<&mut SMatrix<f64, 12, 12>>,
 ) {
-    let e = &model.elements[id];
-    match e {
-        ElementDef::Beam {
-            nodes: [a, b],
-            material,
-            section,
-            frame,
-        } => {
-            let l0 = model.length(e);
-            let p = model.beam_props(*material, *section, l0);
-            let g = beam::BeamGeom {
-                x1: model.nodes[*a],
-                x2: model.nodes[*b],
-                r0: *frame,
-            };
-            let t = beam::BeamTrial {
-                u1: state.u[*a],
-                u2: state.u[*b],
-                rot1: &state.rot[*a],
-                rot2: &state.rot[*b],
-            };
-            *f = beam::resisting_force(&p, &g, &t).0;
-            if let Some(k) = k {
-                let kt = beam::tangent(&p, &g, &t);
-                *k = (kt + kt.transpose()) * 0.5;
-            }
-        }
-        ElementDef::Cable {
-            nodes: [a, b],
-            stay,
-        } => {
-            let l0 = model.length(e);
-            let p = model.stays[*stay].props(l0);
-            let c = &state.cable[id];
-            let (d0, du) = state.chord(model, *a, *b);
-            let (fc, _) = cable::resisting_force(&p, c, &d0, &du);
-            f[..6].copy_from_slice(&fc);
-            if let Some(k) = k {
-                let kc = cable::tangent(&p, c, &d0, &du);
-                k.fill(0.0);
-                k.fixed_view_mut::<6, 6>(0, 0).copy_from(&kc);
-            }
-        }
-        ElementDef::Spring {
-            nodes: [a, b],
-            k: ks,
-            ..
-        } => {
-            let fs = spring::resisting_force(ks, &state.u[*a], &state.u[*b]);
-            f[..6].copy_from_slice(&fs);
-            if let Some(k) = k {
-                k.fill(0.0);
-                k.fixed_view_mut::<6, 6>(0, 0)
-                    .copy_from(&spring::matrix(ks));
-            }
-        }
-    }
+    let e = model.elements[id].element();
+    e.response(model, &state.trial(model, e), &state.elements[id], f, k);
 }
 
 /// Rotate a slave's offset with its master: `R_m · (x_s − x_m)`.

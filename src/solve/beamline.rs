@@ -13,6 +13,7 @@
 //! This is what a wheel on a rail needs: the rail's displacement, rotation and velocity at the
 //! contact point, and the contact force and moment back on the rail's nodes.
 
+use crate::model::element::beam::Beam;
 use crate::model::element::vec3::{norm, sub, M3};
 use crate::model::{ElementDef, Model};
 use crate::solve::assembly::NodeVec;
@@ -86,8 +87,9 @@ impl BeamLine {
         }
         let mut beams: HashMap<(usize, usize), usize> = HashMap::new();
         for (id, e) in model.elements.iter().enumerate() {
-            if let ElementDef::Beam { nodes: [a, b], .. } = e {
-                beams.entry((*a.min(b), *a.max(b))).or_insert(id);
+            if let ElementDef::Beam(beam) = e {
+                let [a, b] = beam.nodes;
+                beams.entry((a.min(b), a.max(b))).or_insert(id);
             }
         }
         let mut segments = Vec::with_capacity(path.len() - 1);
@@ -100,7 +102,7 @@ impl BeamLine {
                     "{ctx}: path nodes {p} and {q} are not joined by a beam element; the path must follow a beam line node by node"
                 )));
             };
-            let ElementDef::Beam { nodes, frame, .. } = &model.elements[id] else {
+            let ElementDef::Beam(Beam { nodes, frame, .. }) = &model.elements[id] else {
                 unreachable!("the map holds beams only")
             };
             let length = norm(&sub(&model.nodes[q], &model.nodes[p]));

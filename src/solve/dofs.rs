@@ -3,7 +3,7 @@
 //! beam (or the master of a rigid link) carries all six. Fixed directions get no equation,
 //! and a rigid-link slave none of its own: its motion follows its master's.
 
-use crate::model::{ElementDef, Model, DOF_NAMES};
+use crate::model::{Model, DOF_NAMES};
 use crate::{Error, Result};
 
 /// Marker for "no equation" (fixed direction or absent DOF).
@@ -42,7 +42,7 @@ impl DofMap {
         let n = model.nodes.len();
         let mut rotational = vec![false; n];
         for e in &model.elements {
-            if let ElementDef::Beam { .. } = e {
+            if e.element().node_dofs() == 6 {
                 for &i in &e.nodes() {
                     rotational[i] = true;
                 }

@@ -227,7 +227,7 @@ pub fn internal_cable_nodes(model: &Model) -> Vec<bool> {
     let mut cable = vec![false; n];
     let mut other = vec![false; n];
     for e in &model.elements {
-        let is_cable = matches!(e, ElementDef::Cable { .. });
+        let is_cable = matches!(e, ElementDef::Cable(_));
         for i in e.nodes() {
             if is_cable {
                 cable[i] = true;
@@ -251,11 +251,11 @@ struct Matrices {
 }
 
 fn assemble(model: &Model, state: &State) -> Result<Matrices> {
-    if state.u.len() != model.nodes.len() || state.cable.len() != model.elements.len() {
+    if state.u.len() != model.nodes.len() || state.elements.len() != model.elements.len() {
         return Err(Error::input(format!(
             "modal: the state has {} nodes and {} elements but the model {} and {}; solve statics again or start from the undeformed state",
             state.u.len(),
-            state.cable.len(),
+            state.elements.len(),
             model.nodes.len(),
             model.elements.len()
         )));

@@ -65,7 +65,7 @@ use super::dofs::{NodeDofs, NONE};
 use super::linear::{Factor, FactorError};
 use super::moving::{MovingLoad, MovingPath};
 use super::state::State;
-use super::statics::{commit_cables, external_load, model_size};
+use super::statics::{commit_elements, external_load, model_size};
 
 /// Trials in a row with the structure at rest under the interaction but its loads still
 /// switching, after which an interaction reports [`Coupling::Stalled`].
@@ -125,7 +125,7 @@ impl DampingRegion {
                 let mut elem: Vec<bool> = model
                     .elements
                     .iter()
-                    .map(|e| !matches!(e, crate::model::ElementDef::Spring { .. }))
+                    .map(|e| e.element().in_structure())
                     .collect();
                 for &e in &model.track_elements {
                     elem[e] = false;
@@ -1091,7 +1091,7 @@ impl<'m> Newmark<'m> {
 
     /// Accept the converged sub-step: commit the cables, store `v₀, a₀` and the HHT term.
     fn commit(&mut self, ts: &mut TransientState, t1: f64) {
-        if let Some((e, p)) = commit_cables(self.model, &mut ts.state) {
+        if let Some((e, p)) = commit_elements(self.model, &mut ts.state) {
             match &mut self.compressed {
                 None => self.compressed = Some((e, p, t1, t1)),
                 Some(c) if p < c.1 => (c.0, c.1, c.2) = (e, p, t1),
@@ -1277,7 +1277,7 @@ impl Newmark<'_> {
 fn copy_state(dst: &mut State, src: &State) {
     dst.u.clone_from(&src.u);
     dst.rot.clone_from(&src.rot);
-    dst.cable.clone_from(&src.cable);
+    dst.elements.clone_from(&src.elements);
 }
 
 fn norm2(x: &[f64]) -> f64 {

@@ -1,11 +1,11 @@
-//! The solution state of a model: nodal displacements and rotations, and the committed
-//! state of the cable elements. Kept apart from the model and serialisable, so a run can be
-//! checkpointed and resumed.
+//! The solution state of a model: nodal displacements and rotations, each element's own
+//! committed state, and the load the state is in equilibrium with. Kept apart from the
+//! model and serialisable, so a run can be checkpointed and resumed.
 
 use super::assembly::NodeVec;
-use crate::model::element::cable::CableCommit;
 use crate::model::element::vec3::{exp_so3, mat_mul, IDENTITY, M3};
-use crate::model::{ElementDef, Model};
+use crate::model::element::{Element, ElementState, Trial};
+use crate::model::Model;
 use serde::{Deserialize, Serialize};
 
 /// Displacements, rotations and committed element states.
@@ -15,8 +15,8 @@ pub struct State {
     pub u: Vec<[f64; 3]>,
     /// Rotation matrix of every node (identity for nodes without rotations).
     pub rot: Vec<M3<f64>>,
-    /// Committed state of each element that has one (cable segments), by element id.
-    pub cable: Vec<CableCommit>,
+    /// Each element's own committed state, by element id.
+    pub elements: Vec<ElementState>,
     /// The external load (node space) this state is in equilibrium with: the constant load
     /// pattern a further static analysis starts from (OpenSees' `loadConst`). Zero in the
     /// undeformed state.
@@ -25,29 +25,18 @@ pub struct State {
 }
 
 impl State {
-    /// The undeformed state of `model`, with every cable at its initial force P0.
+    /// The undeformed state of `model`, every element in its initial state (cables at
+    /// their initial force P0).
     pub fn undeformed(model: &Model) -> Self {
         let n = model.nodes.len();
-        let cable = model
-            .elements
-            .iter()
-            .map(|e| match e {
-                ElementDef::Cable { stay, .. } => CableCommit {
-                    force: model.stays[*stay].tension,
-                    elongation: 0.0,
-                    modulus: model.initial_modulus(*stay),
-                },
-                _ => CableCommit {
-                    force: 0.0,
-                    elongation: 0.0,
-                    modulus: 0.0,
-                },
-            })
-            .collect();
         State {
             u: vec![[0.0; 3]; n],
             rot: vec![IDENTITY; n],
-            cable,
+            elements: model
+                .elements
+                .iter()
+                .map(|e| e.element().initial_state(model))
+                .collect(),
             applied: vec![[0.0; 6]; n],
         }
     }
@@ -58,9 +47,19 @@ impl State {
         let fresh = State::undeformed(model);
         self.u.extend_from_slice(&fresh.u[self.u.len()..]);
         self.rot.extend_from_slice(&fresh.rot[self.rot.len()..]);
-        self.cable
-            .extend_from_slice(&fresh.cable[self.cable.len()..]);
+        self.elements
+            .extend_from_slice(&fresh.elements[self.elements.len()..]);
         self.applied.resize(self.u.len(), [0.0; 6]);
+    }
+
+    /// The trial motion of element `e`'s nodes.
+    pub fn trial<'a>(&'a self, model: &Model, e: &dyn Element) -> Trial<'a> {
+        let [a, b] = e.nodes();
+        Trial {
+            x: [model.nodes[a], model.nodes[b]],
+            u: [self.u[a], self.u[b]],
+            rot: [&self.rot[a], &self.rot[b]],
+        }
     }
 
     /// Chord as built and end-displacement difference of the element between `a` and `b`.

@@ -50,8 +50,6 @@
 use super::assembly::{Assembler, NodeVec};
 use super::linear::{Factor, FactorError};
 use super::state::State;
-use crate::model::element::beam;
-use crate::model::element::cable;
 use crate::model::element::vec3::{norm, sub};
 use crate::model::{ElementDef, Model};
 use crate::{Error, Result};
@@ -133,8 +131,9 @@ pub struct StaticsReport {
     pub warnings: Vec<String>,
 }
 
-/// The external load in node space: nodal loads plus self-weight (consistent beam loads,
-/// half of each cable segment's weight at its ends, lumped masses).
+/// The external load in node space: nodal loads plus self-weight (each element's
+/// equivalent loads: consistent beam loads, half of each cable segment's weight at its
+/// ends; lumped masses).
 pub fn external_load(model: &Model) -> Vec<NodeVec> {
     let mut f: Vec<NodeVec> = model.load.clone();
     let g = model.gravity;
@@ -144,28 +143,18 @@ pub fn external_load(model: &Model) -> Vec<NodeVec> {
     for (n, &m) in model.mass.iter().enumerate() {
         f[n][2] -= m * g;
     }
+    let mut fe = [0.0; 12];
     for e in &model.elements {
-        let w = model.element_mass_per_length(e) * g;
-        if w == 0.0 {
+        let e = e.element();
+        if e.mass_per_length(model) == 0.0 {
             continue;
         }
-        let [a, b] = e.nodes();
-        let l = model.length(e);
-        match e {
-            ElementDef::Beam { .. } => {
-                let e1 = {
-                    let d = sub(&model.nodes[b], &model.nodes[a]);
-                    [d[0] / l, d[1] / l, d[2] / l]
-                };
-                let fe = beam::uniform_load(&e1, l, &[0.0, 0.0, -w]);
-                for d in 0..6 {
-                    f[a][d] += fe[d];
-                    f[b][d] += fe[6 + d];
-                }
-            }
-            _ => {
-                f[a][2] -= w * l / 2.0;
-                f[b][2] -= w * l / 2.0;
+        fe.fill(0.0);
+        e.self_weight(model, g, &mut fe);
+        let nd = e.node_dofs();
+        for (k, n) in e.nodes().into_iter().enumerate() {
+            for d in 0..nd {
+                f[n][d] += fe[k * nd + d];
             }
         }
     }
@@ -185,32 +174,25 @@ pub fn model_size(model: &Model) -> f64 {
     norm(&sub(&hi, &lo)).max(1.0)
 }
 
-/// Move every cable segment's committed reference (elastic force and elongation) to the
-/// current state. The modulus stays as it is: E for MECS segments, and for a one-element
-/// stay Ernst's modulus at its initial force (see `model::element::cable`). Returns the
-/// most compressed segment that may carry compression (`slack: false`), if any is: (element
-/// id, force).
-pub fn commit_cables(model: &Model, state: &mut State) -> Option<(usize, f64)> {
+/// Commit every element's own state at the current motion (a cable's updated-Lagrangian
+/// reference moves forward). Returns the most compressed cable segment that may carry
+/// compression (`slack: false`), if any is: (element id, force).
+pub fn commit_elements(model: &Model, state: &mut State) -> Option<(usize, f64)> {
     let mut worst: Option<(usize, f64)> = None;
-    for (id, e) in model.elements.iter().enumerate() {
-        if let ElementDef::Cable {
-            nodes: [a, b],
-            stay,
-        } = e
-        {
-            let (d0, du) = state.chord(model, *a, *b);
-            let (_, elongation) = cable::length_and_elongation(&d0, &du);
-            let p = model.stays[*stay].props(model.length(e));
-            let force = cable::elastic_force(&p, &state.cable[id], elongation);
-            state.cable[id] = cable::CableCommit {
-                force,
-                elongation,
-                modulus: state.cable[id].modulus,
-            };
-            if !p.slack && force < worst.map_or(0.0, |w| w.1) {
-                worst = Some((id, force));
+    for (id, def) in model.elements.iter().enumerate() {
+        let e = def.element();
+        let trial = state.trial(model, e);
+        let mut own = state.elements[id];
+        e.commit(model, &trial, &mut own);
+        if let ElementDef::Cable(c) = def {
+            if c.takes_compression(model) {
+                let p = c.force(model, &trial, &own);
+                if p < worst.map_or(0.0, |w| w.1) {
+                    worst = Some((id, p));
+                }
             }
         }
+        state.elements[id] = own;
     }
     worst
 }
@@ -218,35 +200,16 @@ pub fn commit_cables(model: &Model, state: &mut State) -> Option<(usize, f64)> {
 /// The axial force of cable segment `e` at `state` (N, tension positive; 0 for an element
 /// that is not a cable segment).
 pub fn segment_force(model: &Model, state: &State, e: usize) -> f64 {
-    let ElementDef::Cable {
-        nodes: [a, b],
-        stay,
-    } = model.elements[e]
-    else {
-        return 0.0;
-    };
-    let (d0, du) = state.chord(model, a, b);
-    let p = model.stays[stay].props(model.length(&model.elements[e]));
-    let (_, el) = cable::length_and_elongation(&d0, &du);
-    cable::basic_force(&p, &state.cable[e], el)
+    match &model.elements[e] {
+        ElementDef::Cable(c) => c.force(model, &state.trial(model, c), &state.elements[e]),
+        _ => 0.0,
+    }
 }
 
-/// Axial strain of the material of a beam or cable element: for a beam the chord's
-/// stretch (current length over length as built, minus one), for a cable segment its force
-/// over E·A (a slack cable hanging slack is not strained); 0 for a spring.
+/// Axial strain of the material of element `e` at `state` (see [`Element::axial_strain`]).
 pub fn axial_strain(model: &Model, state: &State, e: usize) -> f64 {
-    let el = &model.elements[e];
-    match el {
-        ElementDef::Spring { .. } => 0.0,
-        ElementDef::Cable { stay, .. } => {
-            let s = &model.stays[*stay];
-            segment_force(model, state, e) / (state.cable[e].modulus.max(s.e * 1e-12) * s.area)
-        }
-        ElementDef::Beam { nodes: [a, b], .. } => {
-            let (d0, du) = state.chord(model, *a, *b);
-            cable::length_and_elongation(&d0, &du).1 / model.length(el)
-        }
-    }
+    let el = model.elements[e].element();
+    el.axial_strain(model, &state.trial(model, el), &state.elements[e])
 }
 
 /// Why one increment failed.
@@ -519,7 +482,7 @@ impl<'m> StaticSolver<'m> {
             }
             match self.newton(state, &mut lambda, goal, opts, &mut report) {
                 Ok(()) => {
-                    commit_cables(self.model, state);
+                    commit_elements(self.model, state);
                     committed.clone_from(state);
                     lambda_committed = lambda;
                     s = target;
@@ -641,31 +604,24 @@ impl<'m> StaticSolver<'m> {
         Ok(())
     }
 
-    /// Is `state` the undeformed state, with nothing applied and every cable at its
-    /// initial force?
+    /// Is `state` the undeformed state, with nothing applied and every element in its
+    /// initial state?
     fn is_undeformed(&self, state: &State) -> bool {
+        let model = self.model;
         state.u.iter().all(|u| *u == [0.0; 3])
             && state.applied.iter().all(|f| *f == [0.0; 6])
-            && self
-                .model
+            && model
                 .elements
                 .iter()
-                .enumerate()
-                .all(|(id, e)| match e {
-                    ElementDef::Cable { stay, .. } => {
-                        let c = &state.cable[id];
-                        c.elongation == 0.0 && c.force == self.model.stays[*stay].tension
-                    }
-                    _ => true,
-                })
+                .zip(&state.elements)
+                .all(|(e, own)| *own == e.element().initial_state(model))
     }
 
-    /// Add `dl·P0` to every cable segment's committed force (the prestress ramp).
+    /// Add `dl` times every element's initial force to its committed state (the
+    /// prestress ramp).
     fn scale_prestress(&self, state: &mut State, dl: f64) {
-        for (id, e) in self.model.elements.iter().enumerate() {
-            if let ElementDef::Cable { stay, .. } = e {
-                state.cable[id].force += dl * self.model.stays[*stay].tension;
-            }
+        for (e, own) in self.model.elements.iter().zip(state.elements.iter_mut()) {
+            e.element().add_prestress(self.model, own, dl);
         }
     }
 

@@ -19,6 +19,7 @@
 //!   so nothing else would hold the roll of a rail hundreds of metres long, whose torsion
 //!   the usual two-layer model leaves out; the rails bend vertically and laterally.
 
+use crate::model::element::beam::Beam;
 use crate::model::{ElementDef, Material, Model, Section};
 use crate::{Error, Result};
 
@@ -172,8 +173,8 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
             .elements
             .iter()
             .position(|e| {
-                matches!(e, ElementDef::Beam { nodes, .. }
-                    if *nodes == [w[0], w[1]] || *nodes == [w[1], w[0]])
+                matches!(e, ElementDef::Beam(b)
+                    if b.nodes == [w[0], w[1]] || b.nodes == [w[1], w[0]])
             })
             .ok_or_else(|| {
                 Error::input(format!(
@@ -224,7 +225,7 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
         let (a, b) = (spec.deck[k], spec.deck[k + 1]);
         let (xa, xb) = (model.nodes[a][0], model.nodes[b][0]);
         // Fractions along the beam's own node order.
-        let ElementDef::Beam { nodes, .. } = model.elements[e] else {
+        let ElementDef::Beam(Beam { nodes, .. }) = model.elements[e] else {
             unreachable!("checked above");
         };
         let reversed = nodes[0] == b;

@@ -326,6 +326,114 @@ pub fn uniform_load(e1: &V3<f64>, l: f64, q: &V3<f64>) -> [f64; 12] {
     f
 }
 
+/// A corotational beam-column between two nodes, as the model stores it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Beam {
+    /// End nodes.
+    pub nodes: [usize; 2],
+    /// Material id.
+    pub material: usize,
+    /// Section id.
+    pub section: usize,
+    /// Initial element frame (columns: local x, y, z).
+    pub frame: M3<f64>,
+}
+
+impl Beam {
+    fn geom(&self, at: &super::Trial) -> BeamGeom {
+        BeamGeom {
+            x1: at.x[0],
+            x2: at.x[1],
+            r0: self.frame,
+        }
+    }
+}
+
+impl super::Element for Beam {
+    fn kind(&self) -> &'static str {
+        "beam"
+    }
+
+    fn nodes(&self) -> [usize; 2] {
+        self.nodes
+    }
+
+    fn node_dofs(&self) -> usize {
+        6
+    }
+
+    fn mass_per_length(&self, model: &crate::model::Model) -> f64 {
+        let s = &model.sections[self.section];
+        model.materials[self.material].rho * s.a + s.extra_mass
+    }
+
+    fn response(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        _own: &super::ElementState,
+        f: &mut [f64; 12],
+        k: Option<&mut super::LocalMatrix>,
+    ) {
+        let l0 = model.length_between(self.nodes);
+        let p = model.beam_props(self.material, self.section, l0);
+        let g = self.geom(at);
+        let t = BeamTrial {
+            u1: at.u[0],
+            u2: at.u[1],
+            rot1: at.rot[0],
+            rot2: at.rot[1],
+        };
+        *f = resisting_force(&p, &g, &t).0;
+        if let Some(k) = k {
+            let kt = tangent(&p, &g, &t);
+            *k = (kt + kt.transpose()) * 0.5;
+        }
+    }
+
+    fn mass(&self, model: &crate::model::Model, m: &mut super::LocalMatrix) -> bool {
+        let rho = model.materials[self.material].rho;
+        let s = &model.sections[self.section];
+        let g = BeamGeom {
+            x1: model.nodes[self.nodes[0]],
+            x2: model.nodes[self.nodes[1]],
+            r0: self.frame,
+        };
+        let l = model.length_between(self.nodes);
+        // Non-structural mass adds translational inertia only.
+        *m = mass_matrix(
+            &g,
+            l,
+            self.mass_per_length(model),
+            rho * s.iy,
+            rho * s.iz,
+            rho * s.ip,
+        );
+        true
+    }
+
+    /// The consistent loads of the uniform weight (end moments included).
+    fn self_weight(&self, model: &crate::model::Model, g: f64, f: &mut [f64; 12]) {
+        let w = self.mass_per_length(model) * g;
+        let [a, b] = self.nodes;
+        let l = model.length_between(self.nodes);
+        let d = sub(&model.nodes[b], &model.nodes[a]);
+        let e1 = [d[0] / l, d[1] / l, d[2] / l];
+        *f = uniform_load(&e1, l, &[0.0, 0.0, -w]);
+    }
+
+    /// The stretch of the chord (current length over length as built, minus one).
+    fn axial_strain(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        _own: &super::ElementState,
+    ) -> f64 {
+        let (d0, du) = at.chord();
+        super::cable::length_and_elongation(&d0, &du).1 / model.length_between(self.nodes)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

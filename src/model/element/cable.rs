@@ -127,6 +127,145 @@ pub fn ernst_modulus(e: f64, gamma: f64, lh: f64, sigma: f64) -> f64 {
     e / (1.0 + (gamma * lh).powi(2) * e / (12.0 * sigma.powi(3)))
 }
 
+/// One segment of a stay cable, as the model stores it: its nodes and the stay whose
+/// properties it takes.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CableSegment {
+    /// End nodes.
+    pub nodes: [usize; 2],
+    /// Stay the segment belongs to.
+    pub stay: usize,
+}
+
+impl CableSegment {
+    fn props(&self, model: &crate::model::Model) -> CableProps {
+        model.stays[self.stay].props(model.length_between(self.nodes))
+    }
+
+    /// The committed reference of `own` (a cable's state always is one).
+    fn committed(own: &super::ElementState) -> CableCommit {
+        match own {
+            super::ElementState::Cable(c) => *c,
+            super::ElementState::None => CableCommit {
+                force: 0.0,
+                elongation: 0.0,
+                modulus: 0.0,
+            },
+        }
+    }
+
+    /// The axial force at the trial motion (N, tension positive; none while a slack cable
+    /// would be compressed).
+    pub fn force(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        own: &super::ElementState,
+    ) -> f64 {
+        let (d0, du) = at.chord();
+        let (_, e) = length_and_elongation(&d0, &du);
+        basic_force(&self.props(model), &Self::committed(own), e)
+    }
+
+    /// Whether the segment may carry compression (its stay was built with `slack: false`).
+    pub fn takes_compression(&self, model: &crate::model::Model) -> bool {
+        !model.stays[self.stay].slack
+    }
+}
+
+impl super::Element for CableSegment {
+    fn kind(&self) -> &'static str {
+        "cable segment"
+    }
+
+    fn nodes(&self) -> [usize; 2] {
+        self.nodes
+    }
+
+    fn node_dofs(&self) -> usize {
+        3
+    }
+
+    fn mass_per_length(&self, model: &crate::model::Model) -> f64 {
+        let s = &model.stays[self.stay];
+        s.rho * s.area
+    }
+
+    fn response(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        own: &super::ElementState,
+        f: &mut [f64; 12],
+        k: Option<&mut super::LocalMatrix>,
+    ) {
+        let p = self.props(model);
+        let c = Self::committed(own);
+        let (d0, du) = at.chord();
+        f[..6].copy_from_slice(&resisting_force(&p, &c, &d0, &du).0);
+        if let Some(k) = k {
+            k.fill(0.0);
+            k.fixed_view_mut::<6, 6>(0, 0)
+                .copy_from(&tangent(&p, &c, &d0, &du));
+        }
+    }
+
+    /// Half of ρ·A·L0 lumped at each node (Eq. 10 of the paper).
+    fn mass(&self, model: &crate::model::Model, m: &mut super::LocalMatrix) -> bool {
+        let half = self.mass_per_length(model) * model.length_between(self.nodes) / 2.0;
+        m.fill(0.0);
+        for i in 0..6 {
+            m[(i, i)] = half;
+        }
+        true
+    }
+
+    fn initial_state(&self, model: &crate::model::Model) -> super::ElementState {
+        super::ElementState::Cable(CableCommit {
+            force: model.stays[self.stay].tension,
+            elongation: 0.0,
+            modulus: model.initial_modulus(self.stay),
+        })
+    }
+
+    fn add_prestress(&self, model: &crate::model::Model, own: &mut super::ElementState, dl: f64) {
+        if let super::ElementState::Cable(c) = own {
+            c.force += dl * model.stays[self.stay].tension;
+        }
+    }
+
+    /// Moves the reference (elastic force and elongation) to the trial motion; the modulus
+    /// stays as it is: E for MECS segments, and for a one-element stay Ernst's modulus at
+    /// its initial force (see the module notes).
+    fn commit(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        own: &mut super::ElementState,
+    ) {
+        let c = Self::committed(own);
+        let (d0, du) = at.chord();
+        let (_, elongation) = length_and_elongation(&d0, &du);
+        *own = super::ElementState::Cable(CableCommit {
+            force: elastic_force(&self.props(model), &c, elongation),
+            elongation,
+            modulus: c.modulus,
+        });
+    }
+
+    /// Force over E·A (a slack cable hanging slack is not strained).
+    fn axial_strain(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        own: &super::ElementState,
+    ) -> f64 {
+        let s = &model.stays[self.stay];
+        let modulus = Self::committed(own).modulus.max(s.e * 1e-12);
+        self.force(model, at, own) / (modulus * s.area)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
