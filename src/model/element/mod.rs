@@ -127,3 +127,157 @@ pub trait Element {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::vec3::{exp_so3, mat_mul};
+    use super::*;
+    use crate::model::cable::StaySpec;
+    use crate::model::{Material, Section};
+
+    /// One element of each kind: a beam, a one-segment stay, a spring.
+    fn model() -> Model {
+        let mut m = Model::new();
+        let mat = m
+            .add_material(Material {
+                e: 2e11,
+                nu: 0.3,
+                rho: 7850.0,
+            })
+            .unwrap();
+        let sec = m
+            .add_section(Section {
+                a: 0.05,
+                iy: 2e-3,
+                iz: 3e-3,
+                j: 1e-3,
+                ip: 5e-3,
+                extra_mass: 0.0,
+            })
+            .unwrap();
+        let n: Vec<usize> = [
+            [0.0, 0.0, 0.0],
+            [6.0, 1.0, 2.0],
+            [0.0, 0.0, 10.0],
+            [8.0, 0.0, 4.0],
+            [1.0, 1.0, 1.0],
+            [1.0, 2.0, 0.5],
+        ]
+        .into_iter()
+        .map(|x| m.add_node(x).unwrap())
+        .collect();
+        m.add_beam(n[0], n[1], mat, sec, None).unwrap();
+        let spec = StaySpec {
+            e: 1.95e11,
+            area: 0.004,
+            rho: 7850.0,
+            tension: 2e6,
+            segments: 1,
+            slack: true,
+        };
+        m.add_stay(n[2], n[3], spec).unwrap();
+        m.add_spring(n[4], n[5], [1e6, 2e6, 3e6], [1e3, 0.0, 0.0])
+            .unwrap();
+        m
+    }
+
+    /// Requirement: through the [`Element`] trait, every element's tangent is the
+    /// derivative of its resisting force: the symmetric part of central differences (spins
+    /// for rotations, `R ← exp(S(δw))·R`) agrees to 1e-6 of the largest entry.
+    #[test]
+    fn every_element_tangent_matches_central_differences() {
+        let m = model();
+        for def in &m.elements {
+            let e = def.element();
+            let own = e.initial_state(&m);
+            let nd = e.node_dofs();
+            let [a, b] = e.nodes();
+            let x = [m.nodes[a], m.nodes[b]];
+            let u = [[0.01, -0.02, 0.015], [0.03, 0.01, -0.02]];
+            let rot = [exp_so3(&[0.02, -0.01, 0.03]), exp_so3(&[-0.03, 0.02, 0.01])];
+            let force = |u: &[V3<f64>; 2], rot: &[M3<f64>; 2]| {
+                let at = Trial {
+                    x,
+                    u: *u,
+                    rot: [&rot[0], &rot[1]],
+                };
+                let mut f = [0.0; 12];
+                e.response(&m, &at, &own, &mut f, None);
+                f
+            };
+            let at = Trial {
+                x,
+                u,
+                rot: [&rot[0], &rot[1]],
+            };
+            let mut f = [0.0; 12];
+            let mut k = LocalMatrix::zeros();
+            e.response(&m, &at, &own, &mut f, Some(&mut k));
+            let n = 2 * nd;
+            let h = 1e-7;
+            let mut kn = LocalMatrix::zeros();
+            for j in 0..n {
+                let (node, d) = (j / nd, j % nd);
+                let shifted = |s: f64| {
+                    let (mut u2, mut r2) = (u, rot);
+                    if d < 3 {
+                        u2[node][d] += s;
+                    } else {
+                        let mut w = [0.0; 3];
+                        w[d - 3] = s;
+                        r2[node] = mat_mul(&exp_so3(&w), &rot[node]);
+                    }
+                    force(&u2, &r2)
+                };
+                let (fp, fm) = (shifted(h), shifted(-h));
+                for i in 0..n {
+                    kn[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+                }
+            }
+            let scale = k.abs().max();
+            for i in 0..n {
+                for j in 0..n {
+                    let sym = 0.5 * (kn[(i, j)] + kn[(j, i)]);
+                    assert!(
+                        (sym - k[(i, j)]).abs() <= 1e-6 * scale,
+                        "{}: K[{i}][{j}] = {} but differences give {sym}",
+                        e.kind(),
+                        k[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+
+    /// Requirement: an element's mass matrix holds its mass: the translational rigid-body
+    /// mass in each direction is mass per length × length (springs: none).
+    #[test]
+    fn every_element_mass_sums_to_its_mass() {
+        let m = model();
+        for def in &m.elements {
+            let e = def.element();
+            let mut mm = LocalMatrix::zeros();
+            let has = e.mass(&m, &mut mm);
+            let total = e.mass_per_length(&m) * m.length_between(e.nodes());
+            assert_eq!(has, total > 0.0, "{}", e.kind());
+            if !has {
+                continue;
+            }
+            let nd = e.node_dofs();
+            for d in 0..3 {
+                // rigid translation in d: unit at both nodes' d
+                let idx = [d, nd + d];
+                let s: f64 = idx
+                    .iter()
+                    .flat_map(|&i| idx.iter().map(move |&j| (i, j)))
+                    .map(|(i, j)| mm[(i, j)])
+                    .sum();
+                assert!(
+                    (s - total).abs() <= 1e-9 * total,
+                    "{} direction {d}: {s} vs {total}",
+                    e.kind()
+                );
+            }
+        }
+    }
+}
