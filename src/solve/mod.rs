@@ -14,6 +14,7 @@ pub mod linear;
 pub mod modal;
 pub mod moving;
 pub mod newmark;
+pub mod newton;
 pub mod shape;
 pub mod state;
 pub mod statics;

@@ -64,6 +64,7 @@ use super::assembly::{Assembler, NodeVec};
 use super::dofs::{NodeDofs, NONE};
 use super::linear::{Factor, FactorError};
 use super::moving::{MovingLoad, MovingPath};
+use super::newton::{largest_motion, worst_equation, ConvergenceTest, StepControl, StepFailure};
 use super::state::State;
 use super::statics::{commit_elements, external_load, model_size};
 
@@ -457,16 +458,6 @@ pub struct TransientState {
     pub time: f64,
     /// Steps completed.
     pub step: usize,
-}
-
-/// Why one (sub-)step failed.
-enum StepFailure {
-    /// Did not converge: (relative residual, worst equation).
-    Diverged(f64, usize),
-    /// The interaction stalled.
-    Stalled,
-    /// Hard error (singular matrix, interrupt).
-    Fatal(Error),
 }
 
 /// Where an interaction stands after an update.
@@ -887,28 +878,13 @@ impl<'m> Newmark<'m> {
         (norm2(&self.r) / scale, scale)
     }
 
-    /// Largest translation and largest rotation in the equation vector `x` (NaN-proof:
-    /// a non-finite entry makes the result non-finite).
-    fn largest_motion(&self, x: &[f64]) -> (f64, f64) {
-        let (mut du, mut dth) = (0.0f64, 0.0f64);
-        for (&v, &(_, d)) in x.iter().zip(&self.asm.dofs.eq_dof) {
-            let a = v.abs();
-            if !a.is_finite() {
-                return (f64::INFINITY, f64::INFINITY);
-            }
-            if d < 3 {
-                du = du.max(a);
-            } else {
-                dth = dth.max(a);
-            }
+    /// The convergence test of the options on this model.
+    fn test(&self) -> ConvergenceTest {
+        ConvergenceTest {
+            tol_force: self.opts.tol_force,
+            tol_disp: self.opts.tol_disp,
+            l_ref: self.l_ref,
         }
-        (du, dth)
-    }
-
-    fn worst_eq(&self) -> usize {
-        (0..self.r.len())
-            .max_by(|&a, &b| self.r[a].abs().total_cmp(&self.r[b].abs()))
-            .unwrap_or(0)
     }
 
     /// Add the interaction's load changes to the external load and to the residual, where
@@ -966,8 +942,8 @@ impl<'m> Newmark<'m> {
         }
         self.delta.fill(0.0);
         let opts = &self.opts;
-        let (tol_f, tol_d, max_iter, newton) =
-            (opts.tol_force, opts.tol_disp, opts.max_iter, opts.newton);
+        let (tol_f, max_iter, newton) = (opts.tol_force, opts.max_iter, opts.newton);
+        let test = self.test();
         let mut dx_ok = false;
         let mut first = f64::NAN;
         let mut prev = f64::INFINITY;
@@ -1018,18 +994,15 @@ impl<'m> Newmark<'m> {
                 known = Some(self.residual(ts, h));
             }
             if let Some((rel, scale)) = known {
-                if !rel.is_finite() {
-                    return Err(StepFailure::Diverged(rel, self.worst_eq()));
-                }
-                if rel <= tol_f && dx_ok && settled {
-                    self.f_ref = scale;
-                    return Ok(());
-                }
                 if first.is_nan() {
                     first = rel;
                 }
-                if rel > 1e8 * first.max(tol_f) {
-                    return Err(StepFailure::Diverged(rel, self.worst_eq()));
+                if test.diverging(rel, first) {
+                    return Err(StepFailure::Diverged(rel, worst_equation(&self.r)));
+                }
+                if test.forces(rel) && dx_ok && settled {
+                    self.f_ref = scale;
+                    return Ok(());
                 }
             }
             if k == max_iter {
@@ -1037,7 +1010,7 @@ impl<'m> Newmark<'m> {
                     Some(k) => k,
                     None => self.residual(ts, h),
                 };
-                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+                return Err(StepFailure::Diverged(rel, worst_equation(&self.r)));
             }
             // While an interaction is still moving its loads, a slow fall of the residual
             // is the interaction's, which a new tangent would not help.
@@ -1067,9 +1040,12 @@ impl<'m> Newmark<'m> {
                 self.factor.solve_in_place(&mut self.work);
             }
             self.stats.iterations += 1;
-            let (du, dth) = self.largest_motion(&self.work);
+            let (du, dth) = largest_motion(&self.asm.dofs.eq_dof, &self.work);
             if !(du.is_finite() && dth.is_finite()) {
-                return Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()));
+                return Err(StepFailure::Diverged(
+                    f64::INFINITY,
+                    worst_equation(&self.r),
+                ));
             }
             self.asm.update(&mut ts.state, &self.work);
             for (d, x) in self.delta.iter_mut().zip(&self.work) {
@@ -1077,12 +1053,12 @@ impl<'m> Newmark<'m> {
             }
             // a correction for a load change alone leaves the Newton test as it was
             if !linear {
-                let (du, dth) = if split {
-                    self.largest_motion(&self.work2[n..])
+                let motion = if split {
+                    largest_motion(&self.asm.dofs.eq_dof, &self.work2[n..])
                 } else {
                     (du, dth)
                 };
-                dx_ok = du <= tol_d * self.l_ref && dth <= tol_d;
+                dx_ok = test.motion(motion);
             }
             k += 1;
             linear = k >= 2 && !settled;
@@ -1119,16 +1095,16 @@ impl<'m> Newmark<'m> {
     pub fn step(&mut self, ts: &mut TransientState) -> Result<()> {
         let dt = self.opts.dt;
         let t_end = self.t0 + (ts.step + 1) as f64 * dt;
-        let mut h = dt;
-        let mut level = 0;
-        let mut successes = 0;
+        let mut control = StepControl::new(dt, self.opts.max_cuts);
         while t_end - ts.time > 1e-9 * dt {
             // The remainder differs from h by round-off on a regular step: keep h then, so
             // that the factorisation (which depends on h) stays valid.
             let rest = t_end - ts.time;
-            if rest < h * (1.0 - 1e-9) {
-                h = rest;
-            }
+            let h = if rest < control.size() * (1.0 - 1e-9) {
+                rest
+            } else {
+                control.size()
+            };
             // The sub-step that ends the step ends exactly at t_end (load tables are read
             // there, not at a time off by round-off).
             let t1 = if rest <= h * (1.0 + 1e-9) {
@@ -1140,13 +1116,7 @@ impl<'m> Newmark<'m> {
                 Ok(()) => {
                     self.commit(ts, t1);
                     self.stats.substeps += 1;
-                    // Grow the sub-step back after four successes in a row.
-                    successes += 1;
-                    if level > 0 && successes == 4 {
-                        level -= 1;
-                        h *= 2.0;
-                        successes = 0;
-                    }
+                    control.converged();
                 }
                 Err(StepFailure::Fatal(e)) => {
                     self.revert(ts);
@@ -1155,18 +1125,16 @@ impl<'m> Newmark<'m> {
                 Err(StepFailure::Stalled) => unreachable!("a step without interaction"),
                 Err(StepFailure::Diverged(rel, worst)) => {
                     self.revert(ts);
-                    if level >= self.opts.max_cuts {
+                    if !control.failed() {
                         let (node, dof) = self.asm.dofs.describe(worst);
                         return Err(Error::NoConvergence(format!(
-                            "transient: step {} (t = {:.6} s) did not converge after {} halvings of the time step (down to {h:.3e} s): relative residual {rel:.3e}, worst DOF node {node} {dof}",
+                            "transient: step {} (t = {:.6} s) did not converge after {} halvings of the time step (down to {h:.3e} s): relative residual {rel:.3e}, worst DOF node {node} {dof} ({})",
                             ts.step + 1,
                             t1,
-                            self.opts.max_cuts
+                            self.opts.max_cuts,
+                            self.test().describe()
                         )));
                     }
-                    level += 1;
-                    h /= 2.0;
-                    successes = 0;
                     self.stats.cuts += 1;
                 }
             }
@@ -1199,15 +1167,14 @@ impl Newmark<'_> {
     ) -> Result<()> {
         let dt = self.opts.dt;
         let t_end = self.t0 + (ts.step + 1) as f64 * dt;
-        let mut h = dt;
-        let mut level = 0;
-        let mut successes = 0;
+        let mut control = StepControl::new(dt, self.opts.max_cuts);
         let result = loop {
             if t_end - ts.time <= 1e-9 * dt {
                 break Ok(());
             }
             // as in `step`: keep h on a regular step so that the factorisation stays valid
             let rest = t_end - ts.time;
+            let h = control.size();
             let hs = if rest < h * (1.0 - 1e-9) { rest } else { h };
             let t1 = if rest <= hs * (1.0 + 1e-9) {
                 t_end
@@ -1219,12 +1186,8 @@ impl Newmark<'_> {
                     self.commit(ts, t1);
                     inter.commit();
                     self.stats.substeps += 1;
-                    successes += 1;
-                    if level > 0 && successes == 4 {
-                        level -= 1;
-                        h *= 2.0;
-                        successes = 0;
-                        if let Err(e) = inter.set_step(h) {
+                    if control.converged() {
+                        if let Err(e) = inter.set_step(control.size()) {
                             break Err(e);
                         }
                     }
@@ -1238,11 +1201,16 @@ impl Newmark<'_> {
                     self.revert(ts);
                     let state = inter.describe();
                     inter.revert();
-                    if level >= self.opts.max_cuts {
+                    let level = control.level();
+                    if !control.failed() {
                         let why = match failure {
                             StepFailure::Diverged(rel, worst) => {
                                 let (node, dof) = self.asm.dofs.describe(worst);
-                                format!("did not converge in {} iterations: bridge relative residual {rel:.3e} (worst DOF node {node} {dof})", self.opts.max_iter)
+                                format!(
+                                    "did not converge in {} iterations: bridge relative residual {rel:.3e} (worst DOF node {node} {dof}; {})",
+                                    self.opts.max_iter,
+                                    self.test().describe()
+                                )
                             }
                             _ => format!("stalled: the rails under the wheels came to rest while a wheel force kept switching for {STALL_TRIALS} trials (a contact patch appearing and vanishing)"),
                         };
@@ -1251,17 +1219,14 @@ impl Newmark<'_> {
                             ts.step + 1,
                         )));
                     }
-                    level += 1;
-                    h /= 2.0;
-                    successes = 0;
                     self.stats.cuts += 1;
-                    if let Err(e) = inter.set_step(h) {
+                    if let Err(e) = inter.set_step(control.size()) {
                         break Err(e);
                     }
                 }
             }
         };
-        if h != dt {
+        if control.size() != dt {
             inter.set_step(dt)?;
         }
         result?;

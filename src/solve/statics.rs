@@ -49,6 +49,7 @@
 
 use super::assembly::{Assembler, NodeVec};
 use super::linear::{Factor, FactorError};
+use super::newton::{largest_motion, worst_equation, ConvergenceTest, StepControl, StepFailure};
 use super::state::State;
 use crate::model::element::vec3::{norm, sub};
 use crate::model::{ElementDef, Model};
@@ -212,14 +213,6 @@ pub fn axial_strain(model: &Model, state: &State, e: usize) -> f64 {
     el.axial_strain(model, &state.trial(model, el), &state.elements[e])
 }
 
-/// Why one increment failed.
-enum StepFailure {
-    /// Did not converge: (relative residual, worst equation).
-    Diverged(f64, usize),
-    /// Hard error (singular matrix, interrupt).
-    Fatal(Error),
-}
-
 /// A static solver bound to one model: pattern, factorisation and work vectors.
 pub struct StaticSolver<'m> {
     model: &'m Model,
@@ -314,10 +307,13 @@ impl<'m> StaticSolver<'m> {
         (rn, fe2.sqrt().max(fi2.sqrt()).max(1e-30))
     }
 
-    fn worst_eq(&self) -> usize {
-        (0..self.r.len())
-            .max_by(|&a, &b| self.r[a].abs().total_cmp(&self.r[b].abs()))
-            .unwrap_or(0)
+    /// The convergence test of `opts` on this model.
+    fn test(&self, opts: &StaticsOptions) -> ConvergenceTest {
+        ConvergenceTest {
+            tol_force: opts.tol_force,
+            tol_disp: opts.tol_disp,
+            l_ref: self.l_ref,
+        }
     }
 
     /// Newton iterations from `state` to the end of one increment: at load factor `lambda`
@@ -331,6 +327,7 @@ impl<'m> StaticSolver<'m> {
         opts: &StaticsOptions,
         report: &mut StaticsReport,
     ) -> std::result::Result<(), StepFailure> {
+        let test = self.test(opts);
         let mut dx_ok = false;
         let mut first = None;
         for _ in 0..opts.max_iter {
@@ -339,19 +336,16 @@ impl<'m> StaticSolver<'m> {
             // residual alone and assemble the tangent only if another iteration is needed.
             let (rn, scale) = self.residual(state, *lambda, !dx_ok);
             let rel = rn / scale;
-            if !rel.is_finite() {
-                return Err(StepFailure::Diverged(rel, self.worst_eq()));
+            let r0 = *first.get_or_insert(rel);
+            if test.diverging(rel, r0) {
+                return Err(StepFailure::Diverged(rel, worst_equation(&self.r)));
             }
             report.residual = rel;
-            if rel <= opts.tol_force && dx_ok {
+            if test.forces(rel) && dx_ok {
                 return Ok(());
             }
             if dx_ok {
                 self.residual(state, *lambda, true);
-            }
-            let r0 = *first.get_or_insert(rel);
-            if rel > 1e8 * r0.max(opts.tol_force) {
-                return Err(StepFailure::Diverged(rel, self.worst_eq()));
             }
             if let Err(e) = self.factor.factorize(&self.values) {
                 // Singular at the very first tangent: the structure itself is (a mechanism,
@@ -385,26 +379,22 @@ impl<'m> StaticSolver<'m> {
             } else {
                 self.factor.solve_in_place(&mut self.r);
             }
-            let (mut du, mut dth) = (0.0f64, 0.0f64);
-            for (q, &(_, d)) in self.asm.dofs.eq_dof.iter().enumerate() {
-                if d < 3 {
-                    du = du.max(self.r[q].abs());
-                } else {
-                    dth = dth.max(self.r[q].abs());
-                }
-            }
-            if !(du.is_finite() && dth.is_finite()) {
-                return Err(StepFailure::Diverged(f64::INFINITY, self.worst_eq()));
+            let motion = largest_motion(&self.asm.dofs.eq_dof, &self.r);
+            if !motion.0.is_finite() {
+                return Err(StepFailure::Diverged(
+                    f64::INFINITY,
+                    worst_equation(&self.r),
+                ));
             }
             self.asm.update(state, &self.r);
-            dx_ok = du <= opts.tol_disp * self.l_ref && dth <= opts.tol_disp;
+            dx_ok = test.motion(motion);
         }
         let (rn, scale) = self.residual(state, *lambda, false);
         let rel = rn / scale;
-        if rel <= opts.tol_force && dx_ok {
+        if test.forces(rel) && dx_ok {
             return Ok(());
         }
-        Err(StepFailure::Diverged(rel, self.worst_eq()))
+        Err(StepFailure::Diverged(rel, worst_equation(&self.r)))
     }
 
     /// Step the live load (or the driven displacement) in `opts.steps` increments from
@@ -468,11 +458,9 @@ impl<'m> StaticSolver<'m> {
         // Nothing to step (a statics again, with no load added): one increment does.
         let idle = !ramp && driven.is_none() && self.flive.iter().all(|f| *f == [0.0; 6]);
         let ds0 = if idle { 1.0 } else { 1.0 / opts.steps as f64 };
-        let mut ds = ds0;
-        let mut cuts_here = 0;
-        let mut successes = 0;
+        let mut control = StepControl::new(ds0, opts.max_cuts);
         while s < 1.0 - 1e-12 {
-            let target = (s + ds).min(1.0);
+            let target = (s + control.size()).min(1.0);
             let goal = driven.map(|(q, from, to)| (q, from + target * (to - from)));
             if goal.is_none() {
                 lambda = target;
@@ -492,21 +480,17 @@ impl<'m> StaticSolver<'m> {
                             .path
                             .push((lambda, driven_value(&self.asm, state, q)));
                     }
-                    cuts_here = 0;
-                    successes += 1;
-                    if successes >= 4 && ds < ds0 {
-                        ds = (2.0 * ds).min(ds0);
-                        successes = 0;
-                    }
+                    control.converged();
                 }
                 Err(StepFailure::Fatal(e)) => {
                     state.clone_from(&committed);
                     return Err(e);
                 }
+                Err(StepFailure::Stalled) => unreachable!("statics has no interaction"),
                 Err(StepFailure::Diverged(rel, worst)) => {
                     state.clone_from(&committed);
                     lambda = lambda_committed;
-                    if cuts_here >= opts.max_cuts {
+                    if !control.failed() {
                         let (node, dof) = self.asm.dofs.describe(worst);
                         let what = match opts.control {
                             Control::Load => format!("load factor {target:.4}"),
@@ -515,13 +499,11 @@ impl<'m> StaticSolver<'m> {
                             }
                         };
                         return Err(Error::NoConvergence(format!(
-                            "statics: {what} did not converge after {} step cuts: relative residual {rel:.3e}, worst DOF node {node} {dof}",
-                            opts.max_cuts
+                            "statics: {what} did not converge after {} step cuts: relative residual {rel:.3e}, worst DOF node {node} {dof} ({})",
+                            opts.max_cuts,
+                            self.test(opts).describe()
                         )));
                     }
-                    ds /= 2.0;
-                    cuts_here += 1;
-                    successes = 0;
                     report.cuts += 1;
                 }
             }
