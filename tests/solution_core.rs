@@ -722,3 +722,55 @@ fn cable_compression_in_a_transient_is_a_warning() {
         }
     }
 }
+
+/// Requirement: load patterns carry their own factors: on a column whose axial response is
+/// linear (EA/L), pattern "a" at 2 and "b" at 0 shortens it by 2·F_a·L/EA; a second
+/// statics with other factors steps only the difference from where the first left it; an
+/// unknown pattern is named with the ones there are.
+#[test]
+fn load_patterns_take_their_own_factors() {
+    let src = r#"
+let m = model();
+let steel = material(#{ e: 1e9, rho: 0 });
+let s = section(#{ a: 1.0, iy: 1e-2, iz: 1e-2, j: 2e-2 });
+let a = m.node(0, 0, 0);
+let b = m.node(0, 0, 5);
+m.fix(a, "all");
+m.beam(a, b, steel, s, #{ up: [1, 0, 0] });
+m.load(b, [0, 0, -1e5, 0, 0, 0], "a");
+m.load(b, [0, 0, -3e5, 0, 0, 0], "b");
+let st = m.statics(#{ factors: #{ a: 2.0, b: 0.0 } });
+print(`one ${m.disp(b)[2]}`);
+let st = m.statics(#{ factors: #{ a: 1.0, b: 1.0 } });
+print(`two ${m.disp(b)[2]} ${st.iterations()}`);
+m.statics(#{ factors: #{ c: 1.0 } });
+"#;
+    let err = run("patterns", src).unwrap_err();
+    assert!(
+        err.contains("statics: factors: unknown load pattern 'c' (the model has a, b)"),
+        "{err}"
+    );
+    let out = run(
+        "patterns-ok",
+        &src.replace("m.statics(#{ factors: #{ c: 1.0 } });", ""),
+    )
+    .unwrap();
+    let value = |key: &str| -> Vec<f64> {
+        out.lines()
+            .find(|l| l.starts_with(key))
+            .unwrap()
+            .split_whitespace()
+            .skip(1)
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    let ea_l = 1e9 * 1.0 / 5.0;
+    let one = value("one")[0];
+    assert!((one + 2e5 / ea_l).abs() <= 1e-9 * 2e5 / ea_l, "{one}");
+    let two = value("two");
+    assert!(
+        (two[0] + 4e5 / ea_l).abs() <= 1e-9 * 4e5 / ea_l,
+        "{}",
+        two[0]
+    );
+}

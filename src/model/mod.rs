@@ -154,6 +154,15 @@ impl Stay {
     }
 }
 
+/// A named set of nodal loads, applied with a factor of its own (a traffic or wind case).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LoadPattern {
+    /// The name scripts give it.
+    pub name: String,
+    /// Nodal loads: node, fx fy fz mx my mz (N, N·m).
+    pub loads: Vec<(usize, [f64; 6])>,
+}
+
 /// The finite-element model of a bridge.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Model {
@@ -177,6 +186,10 @@ pub struct Model {
     pub rigid: Vec<(usize, usize)>,
     /// Gravitational acceleration (m/s², acting in −z); 0 = no self-weight.
     pub gravity: f64,
+    /// Named load patterns (nodal loads a statics can scale by its own factor), beside the
+    /// plain nodal loads of `load`.
+    #[serde(default)]
+    pub patterns: Vec<LoadPattern>,
     /// Elements laid as track (rails, pads, ballast springs): left out of the structure's
     /// Rayleigh damping, since the track carries its own dashpots.
     #[serde(default)]
@@ -457,6 +470,48 @@ impl Model {
             self.load[node][i] += x;
         }
         Ok(())
+    }
+
+    /// Add a nodal load fx fy fz mx my mz to the load pattern `name` (created if new).
+    pub fn add_pattern_load(&mut self, name: &str, node: usize, f: [f64; 6]) -> Result<()> {
+        self.check_node("load", node)?;
+        if name.is_empty() {
+            return Err(Error::input("load: a pattern needs a name"));
+        }
+        match self.patterns.iter_mut().find(|p| p.name == name) {
+            Some(p) => p.loads.push((node, f)),
+            None => self.patterns.push(LoadPattern {
+                name: name.to_string(),
+                loads: vec![(node, f)],
+            }),
+        }
+        Ok(())
+    }
+
+    /// The factor of each load pattern from `(name, factor)` pairs: 1 for a pattern not
+    /// named; an error for a name that is no pattern, listing the patterns.
+    pub fn pattern_factors(&self, given: &[(String, f64)]) -> Result<Vec<f64>> {
+        let mut out = vec![1.0; self.patterns.len()];
+        for (name, f) in given {
+            let Some(k) = self.patterns.iter().position(|p| &p.name == name) else {
+                let known: Vec<&str> = self.patterns.iter().map(|p| p.name.as_str()).collect();
+                return Err(Error::input(format!(
+                    "statics: factors: unknown load pattern '{name}' (the model has {})",
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                )));
+            };
+            if !f.is_finite() {
+                return Err(Error::input(format!(
+                    "statics: factors: '{name}' must be finite, got {f}"
+                )));
+            }
+            out[k] = *f;
+        }
+        Ok(out)
     }
 
     /// Set gravity (m/s², downwards); self-weight then follows from the densities.

@@ -100,6 +100,25 @@ fn section_from(map: &Map) -> Result<Section> {
     Ok(s)
 }
 
+/// The `factors` option of a statics: `#{ pattern: factor }`.
+fn statics_factors(map: &Map) -> Result<Vec<(String, f64)>> {
+    let Some(f) = map.get("factors") else {
+        return Ok(Vec::new());
+    };
+    let f = f
+        .clone()
+        .try_cast::<Map>()
+        .ok_or_else(|| Error::input("statics: 'factors' must be a map #{ pattern: factor }"))?;
+    f.iter()
+        .map(|(k, v)| {
+            Ok((
+                k.to_string(),
+                finite(v, &format!("statics: factors: '{k}'"))?,
+            ))
+        })
+        .collect()
+}
+
 fn statics_options(map: &Map) -> Result<StaticsOptions> {
     let o = Opts::new(
         map,
@@ -113,6 +132,7 @@ fn statics_options(map: &Map) -> Result<StaticsOptions> {
             "control",
             "allow_unstable",
             "max_strain",
+            "factors",
         ],
     )?;
     let d = StaticsOptions::default();
@@ -142,12 +162,17 @@ fn statics_options(map: &Map) -> Result<StaticsOptions> {
 
 /// Solve the statics of the session's model from its current state; the converged state
 /// becomes the reference state. Warnings go to stderr as well as into the result.
-fn run_statics(mr: &ModelRef, opts: &StaticsOptions) -> Result<StaticsResult> {
+fn run_statics(
+    mr: &ModelRef,
+    opts: &StaticsOptions,
+    factors: &[(String, f64)],
+) -> Result<StaticsResult> {
     let mut s = mr.write();
     let Session { model, state } = &mut *s;
     state.extend_to(model);
     let mut trial = state.clone();
     let mut solver = StaticSolver::new(model)?;
+    solver.set_factors(factors)?;
     let report = solver.solve(&mut trial, opts)?;
     for w in &report.warnings {
         eprintln!("warning: {w}");
@@ -397,8 +422,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "load",
         doc(
-            "m.load(node, [fx, fy, fz, mx, my, mz])",
-            "Add a static nodal load (N, N·m; global axes). Loads add up; statics applies them together with self-weight.",
+            "m.load(node, [fx, fy, fz, mx, my, mz] [, pattern])",
+            "Add a static nodal load (N, N·m; global axes). Loads add up; statics applies them together with self-weight. With a pattern name, the load joins that load pattern, which a statics scales by its factor (m.statics(#{ factors: #{ traffic: 1.5 } }); 1 unless given).",
             "let m = model();\nlet a = m.node(0, 0, 0);\nm.load(a, [0, 0, -1.0e5, 0, 0, 0]);",
         ),
     )
@@ -408,6 +433,15 @@ pub fn register(api: &mut Api) {
         let f = vec_n::<6>(&f, "load: [fx, fy, fz, mx, my, mz]").rhai()?;
         s.model.add_load(id, f).rhai()
     });
+    api.reg("load", Doc::Overload).register_into_engine(
+        api.engine,
+        |m: &mut ModelRef, n: Dynamic, f: Dynamic, pattern: &str| -> Rr<()> {
+            let mut s = m.write();
+            let id = node_of(&s.model, "load", &n).rhai()?;
+            let f = vec_n::<6>(&f, "load: [fx, fy, fz, mx, my, mz]").rhai()?;
+            s.model.add_pattern_load(pattern, id, f).rhai()
+        },
+    );
 
     api.reg(
         "gravity",
@@ -457,20 +491,21 @@ pub fn register(api: &mut Api) {
     api.reg(
         "statics",
         doc(
-            "m.statics([#{ steps, max_iter, tol_force, tol_disp, max_cuts, control, allow_unstable, max_strain }]) -> Statics",
-            "Nonlinear static solution (Newton–Raphson) starting from the current state; the converged state becomes the model's reference state (for m.tension, modes and transient analyses). The load the current state is in equilibrium with is held (the dead load after a first statics or m.shape); what was added since (the live load) is applied in increments, so a second statics with nothing changed does nothing. From the undeformed state, self-weight, loads and stay prestress are ramped together. steps: increments (default 10; an increment that diverges is halved, and grows back after four that converge); max_iter: Newton iterations per increment (40); tol_force: relative residual (1e-9); tol_disp: displacement increment relative to the model size, and in rad for rotations (1e-9); max_cuts: halvings of a diverging increment (10); control: #{ node, dof, to } drives node's direction dof (\"ux\", \"uy\" or \"uz\") to the displacement to (m) and finds the live load's factor (st.load_factor()), which follows a path past a limit point such as a buckling load; allow_unstable (false): return an equilibrium whose tangent has negative pivots instead of an error; max_strain (0.05): the largest axial strain accepted in a beam or cable.",
+            "m.statics([#{ steps, max_iter, tol_force, tol_disp, max_cuts, control, allow_unstable, max_strain, factors }]) -> Statics",
+            "Nonlinear static solution (Newton–Raphson) starting from the current state; the converged state becomes the model's reference state (for m.tension, modes and transient analyses). The load the current state is in equilibrium with is held (the dead load after a first statics or m.shape); what was added since (the live load) is applied in increments, so a second statics with nothing changed does nothing. From the undeformed state, self-weight, loads and stay prestress are ramped together. steps: increments (default 10; an increment that diverges is halved, and grows back after four that converge); max_iter: Newton iterations per increment (40); tol_force: relative residual (1e-9); tol_disp: displacement increment relative to the model size, and in rad for rotations (1e-9); max_cuts: halvings of a diverging increment (10); control: #{ node, dof, to } drives node's direction dof (\"ux\", \"uy\" or \"uz\") to the displacement to (m) and finds the live load's factor (st.load_factor()), which follows a path past a limit point such as a buckling load; allow_unstable (false): return an equilibrium whose tangent has negative pivots instead of an error; max_strain (0.05): the largest axial strain accepted in a beam or cable; factors: #{ pattern: factor } for the load patterns of m.load(node, f, \"pattern\") (1 for a pattern not named; self-weight and plain loads always 1), so that a load case is a statics with its factors.",
             "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(4, 0, 0);\nm.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.load(b, [0, 0, -1000, 0, 0, 0]);\nlet st = m.statics(#{ steps: 2 });\nprint(st.disp(b));\nprint(st.reaction(a));",
         ),
     )
     .register_into_engine(api.engine, |m: &mut ModelRef, o: Map| -> Rr<StaticsResult> {
         let opts = statics_options(&o).rhai()?;
-        run_statics(m, &opts).rhai()
+        let factors = statics_factors(&o).rhai()?;
+        run_statics(m, &opts, &factors).rhai()
     });
     api.reg("statics", Doc::Overload).register_into_engine(
         api.engine,
         |m: &mut ModelRef| -> Rr<StaticsResult> {
             let opts = statics_options(&Map::new()).rhai()?;
-            run_statics(m, &opts).rhai()
+            run_statics(m, &opts, &[]).rhai()
         },
     );
 

@@ -132,11 +132,23 @@ pub struct StaticsReport {
     pub warnings: Vec<String>,
 }
 
-/// The external load in node space: nodal loads plus self-weight (each element's
-/// equivalent loads: consistent beam loads, half of each cable segment's weight at its
-/// ends; lumped masses).
+/// The external load in node space: nodal loads, every load pattern at factor 1, and
+/// self-weight (each element's equivalent loads: consistent beam loads, half of each cable
+/// segment's weight at its ends; lumped masses).
 pub fn external_load(model: &Model) -> Vec<NodeVec> {
+    external_load_factored(model, &vec![1.0; model.patterns.len()])
+}
+
+/// As [`external_load`], with load pattern `k` at `factors[k]`.
+pub fn external_load_factored(model: &Model, factors: &[f64]) -> Vec<NodeVec> {
     let mut f: Vec<NodeVec> = model.load.clone();
+    for (p, &k) in model.patterns.iter().zip(factors) {
+        for &(n, l) in &p.loads {
+            for d in 0..6 {
+                f[n][d] += k * l[d];
+            }
+        }
+    }
     let g = model.gravity;
     if g == 0.0 {
         return f;
@@ -265,6 +277,14 @@ impl<'m> StaticSolver<'m> {
             flive: vec![[0.0; 6]; n],
             l_ref: model_size(model),
         })
+    }
+
+    /// Apply the load patterns with the factors given as `(name, factor)` (1 for a pattern
+    /// not named) in the analyses that follow.
+    pub fn set_factors(&mut self, factors: &[(String, f64)]) -> Result<()> {
+        let k = self.model.pattern_factors(factors)?;
+        self.fext = external_load_factored(self.model, &k);
+        Ok(())
     }
 
     /// The external load (node space; the model's loads and self-weight), to add loads the
