@@ -19,7 +19,8 @@
 //!   run's start state instead, where each rail carries half of each axle, sets the rails
 //!   vibrating and costs the plain run about one Newton iteration per step more.)
 //!
-//! Both: dt = 1 ms, Rayleigh damping 2 % at 0.3 and 3 Hz, the transient tolerances of
+//! Both: dt = 1 ms, Rayleigh damping 2 % at 0.3 and 3 Hz on the structure (the track keeps
+//! its own dashpots, as `m.passage` does by default), the transient tolerances of
 //! `m.passage`, no recording; a few untimed warm-up steps (the first factorisation), then
 //! only the steps are timed (not the statics, not the static start). The interaction's
 //! share of the coupled step (rail states under the wheels, vehicle trial steps,
@@ -32,6 +33,8 @@
 //! cargo bench --bench coupled -- 300 fra5        # and a line with FRA class 5 irregularity
 //! cargo bench --bench coupled -- tol_wheel=1e-3 tol_rail=1e-7   # other coupling tolerances
 //! cargo bench --bench coupled -- 20 trace        # print the coupling iterations of the last steps
+//! cargo bench --bench coupled -- 100 damp_all    # Rayleigh damping on the track too (on: "all")
+//! cargo bench --bench coupled -- 100 alpha=-0.05 # HHT-α instead of average acceleration
 //! ```
 
 mod common;
@@ -169,6 +172,9 @@ struct Measure {
 
 /// Transient options for `steps` steps in all (the same for both runs).
 fn transient_options(steps: usize) -> TransientOptions {
+    let alpha = std::env::args()
+        .find_map(|a| a.strip_prefix("alpha=")?.parse::<f64>().ok())
+        .unwrap_or(0.0);
     TransientOptions {
         dt: DT,
         duration: DT * steps as f64,
@@ -177,12 +183,18 @@ fn transient_options(steps: usize) -> TransientOptions {
             f1: 0.3,
             f2: 3.0,
         },
+        damping_on: if std::env::args().any(|a| a == "damp_all") {
+            stayrail::solve::newmark::DampingRegion::All
+        } else {
+            stayrail::solve::newmark::DampingRegion::Structure
+        },
         // as m.passage
         max_iter: 100,
         max_cuts: 0,
         progress: false,
         ..TransientOptions::default()
     }
+    .with_hht(alpha)
 }
 
 struct Setup<'a> {

@@ -52,6 +52,7 @@ use super::linear::{Factor, FactorError};
 use super::newton::{largest_motion, worst_equation, ConvergenceTest, StepControl, StepFailure};
 use super::state::State;
 use crate::model::element::vec3::{norm, sub};
+use crate::model::element::ElementState;
 use crate::model::{ElementDef, Model};
 use crate::{Error, Result};
 
@@ -193,6 +194,10 @@ pub fn model_size(model: &Model) -> f64 {
 pub fn commit_elements(model: &Model, state: &mut State) -> Option<(usize, f64)> {
     let mut worst: Option<(usize, f64)> = None;
     for (id, def) in model.elements.iter().enumerate() {
+        if state.elements[id] == ElementState::None {
+            // nothing of its own to commit
+            continue;
+        }
         let e = def.element();
         let trial = state.trial(model, e);
         let mut own = state.elements[id];
