@@ -774,3 +774,98 @@ m.statics(#{ factors: #{ c: 1.0 } });
         two[0]
     );
 }
+
+/// A taut string: one 2-segment cable 10 m long between fixed ends (P0 = 1 kN, EA = 2e7 N),
+/// its middle node loaded transversely by `f`.
+fn string(f: f64) -> Model {
+    let mut m = Model::new();
+    let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
+    let b = m.add_node([10.0, 0.0, 0.0]).unwrap();
+    m.fix(a, "all").unwrap();
+    m.fix(b, "all").unwrap();
+    m.add_stay(
+        a,
+        b,
+        StaySpec {
+            e: 2e11,
+            area: 1e-4,
+            rho: 0.0,
+            tension: 1e3,
+            segments: 2,
+            slack: true,
+        },
+    )
+    .unwrap();
+    let mid = m.stays[0].nodes[1];
+    m.fix(mid, "x y").unwrap();
+    m.add_load(mid, [0.0, 0.0, -f, 0.0, 0.0, 0.0]).unwrap();
+    m
+}
+
+/// Requirement: a line search scales back a Newton correction that would raise the
+/// residual. A taut string's first tangent (P0/L) is some 2000 times softer than the
+/// string under 20 kN, so the first full correction throws the middle 50 m down; with the
+/// line search the load goes on in one increment, without cuts, to the equilibrium
+/// 2T sinθ = F, T = P0 + EA(L − L0)/L0 (solved here by bisection).
+#[test]
+fn line_search_tames_a_soft_first_tangent() {
+    let f = 2e4;
+    let m = string(f);
+    let mid = m.stays[0].nodes[1];
+    // the exact sag w: F = 2 T w / l, l = √(5² + w²), T = 1e3 + 2e7 (l − 5)/5
+    let residual = |w: f64| {
+        let l = (25.0 + w * w).sqrt();
+        2.0 * (1e3 + 2e7 * (l - 5.0) / 5.0) * w / l - f
+    };
+    let (mut lo, mut hi) = (0.0f64, 5.0f64);
+    for _ in 0..200 {
+        let w = 0.5 * (lo + hi);
+        if residual(w) > 0.0 {
+            hi = w;
+        } else {
+            lo = w;
+        }
+    }
+    let w = 0.5 * (lo + hi);
+    let mut st = State::undeformed(&m);
+    let mut s = StaticSolver::new(&m).unwrap();
+    let opts = StaticsOptions {
+        steps: 1,
+        line_search: true,
+        ..Default::default()
+    };
+    let rep = s
+        .solve(&mut st, &opts)
+        .expect("converges with the line search");
+    assert_eq!(rep.cuts, 0);
+    assert!(rep.line_searches > 0);
+    assert!(
+        (st.u[mid][2] + w).abs() <= 1e-8 * w,
+        "{} vs {}",
+        -st.u[mid][2],
+        w
+    );
+    // without it the same increment needs cuts or more iterations
+    let mut plain = State::undeformed(&m);
+    let rp = StaticSolver::new(&m)
+        .unwrap()
+        .solve(
+            &mut plain,
+            &StaticsOptions {
+                steps: 1,
+                ..Default::default()
+            },
+        )
+        .map(|r| (r.cuts, r.iterations));
+    eprintln!(
+        "line search: {} iterations, {} halvings; without: {rp:?}",
+        rep.iterations, rep.line_searches
+    );
+    if let Ok((cuts, iterations)) = rp {
+        assert!(
+            cuts > 0 || iterations > rep.iterations,
+            "{rp:?} vs {}",
+            rep.iterations
+        );
+    }
+}

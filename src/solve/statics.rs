@@ -30,6 +30,9 @@
 //! * `max |Δu| ≤ tol_disp · L_ref` and `max |Δθ| ≤ tol_disp` (rotations in rad; `L_ref` is
 //!   the size of the model's bounding box).
 //!
+//! With `line_search`, a correction that would raise the residual is scaled back by halves
+//! (backtracking) under load control.
+//!
 //! An increment that does not converge (iteration limit, growing or non-finite residual) is
 //! reverted to the last committed state and halved, up to `max_cuts` times; after four
 //! converged increments in a row the increment doubles again, up to its initial size.
@@ -92,6 +95,8 @@ pub struct StaticsOptions {
     pub allow_unstable: bool,
     /// Largest axial strain accepted in a beam or cable.
     pub max_strain: f64,
+    /// Scale a Newton correction back while it would raise the residual (load control).
+    pub line_search: bool,
 }
 
 impl Default for StaticsOptions {
@@ -105,6 +110,7 @@ impl Default for StaticsOptions {
             control: Control::Load,
             allow_unstable: false,
             max_strain: 0.05,
+            line_search: false,
         }
     }
 }
@@ -124,6 +130,8 @@ pub struct StaticsReport {
     pub residual: f64,
     /// The live load's factor at the end (1 under load control).
     pub load_factor: f64,
+    /// Corrections scaled back by the line search (each halving counted).
+    pub line_searches: usize,
     /// Negative pivots of the tangent at the equilibrium reached (0: stable).
     pub negative_pivots: usize,
     /// The path of a displacement-controlled analysis: (λ, driven displacement) at the end
@@ -252,6 +260,8 @@ pub struct StaticSolver<'m> {
     /// pattern) for a displacement-controlled iteration.
     live: Vec<f64>,
     rhs2: Vec<f64>,
+    /// The full Newton correction while a line search scales it.
+    correction: Vec<f64>,
     l_ref: f64,
 }
 
@@ -273,6 +283,7 @@ impl<'m> StaticSolver<'m> {
             r: vec![0.0; neq],
             live: vec![0.0; neq],
             rhs2: vec![0.0; 2 * neq],
+            correction: vec![0.0; neq],
             asm,
             factor,
             fnode: vec![[0.0; 6]; n],
@@ -404,14 +415,19 @@ impl<'m> StaticSolver<'m> {
             } else {
                 self.factor.solve_in_place(&mut self.r);
             }
-            let motion = largest_motion(&self.asm.dofs.eq_dof, &self.r);
+            let mut motion = largest_motion(&self.asm.dofs.eq_dof, &self.r);
             if !motion.0.is_finite() {
                 return Err(StepFailure::Diverged(
                     f64::INFINITY,
                     worst_equation(&self.r),
                 ));
             }
-            self.asm.update(state, &self.r);
+            if opts.line_search && driven.is_none() {
+                let eta = self.line_search(state, *lambda, rn, report);
+                motion = (eta * motion.0, eta * motion.1);
+            } else {
+                self.asm.update(state, &self.r);
+            }
             dx_ok = test.motion(motion);
         }
         let (rn, scale) = self.residual(state, *lambda, false);
@@ -420,6 +436,35 @@ impl<'m> StaticSolver<'m> {
             return Ok(());
         }
         Err(StepFailure::Diverged(rel, worst_equation(&self.r)))
+    }
+
+    /// Apply the Newton correction in `self.r` to `state` scaled by the largest η of 1,
+    /// ½, ¼, … (down to 2⁻¹⁰) that does not raise the residual norm above `rn`, the one of
+    /// the iterate it starts from (backtracking; the norm itself, since the relative
+    /// residual's scale grows with the resisting forces of an overshoot); returns η.
+    fn line_search(
+        &mut self,
+        state: &mut State,
+        lambda: f64,
+        rn: f64,
+        report: &mut StaticsReport,
+    ) -> f64 {
+        self.correction.copy_from_slice(&self.r);
+        let start = state.clone();
+        let mut eta = 1.0;
+        loop {
+            for (d, c) in self.r.iter_mut().zip(&self.correction) {
+                *d = eta * c;
+            }
+            self.asm.update(state, &self.r);
+            let (r_try, _) = self.residual(state, lambda, false);
+            if r_try <= rn || eta <= 1.0 / 1024.0 {
+                return eta;
+            }
+            report.line_searches += 1;
+            state.clone_from(&start);
+            eta *= 0.5;
+        }
     }
 
     /// Step the live load (or the driven displacement) in `opts.steps` increments from
