@@ -557,3 +557,32 @@ impl Model {
         }
     }
 }
+
+/// Shared pieces of the unit tests' models.
+#[cfg(test)]
+pub(crate) mod fixtures {
+    use super::{Material, Model, Section};
+
+    /// Steel (E 2e11 Pa, ν 0.3, ρ 7850 kg/m³) and a 0.05 m² section (Iy 2e-3, Iz 3e-3,
+    /// J 1e-3, Ip 5e-3 m⁴) added to `m`: (material id, section id).
+    pub(crate) fn steel_section(m: &mut Model) -> (usize, usize) {
+        let mat = m
+            .add_material(Material {
+                e: 2e11,
+                nu: 0.3,
+                rho: 7850.0,
+            })
+            .unwrap();
+        let sec = m
+            .add_section(Section {
+                a: 0.05,
+                iy: 2e-3,
+                iz: 3e-3,
+                j: 1e-3,
+                ip: 5e-3,
+                extra_mass: 0.0,
+            })
+            .unwrap();
+        (mat, sec)
+    }
+}

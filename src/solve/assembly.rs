@@ -584,28 +584,11 @@ pub fn rotated_offset(rot: &M3<f64>, offset: &[f64; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
     use crate::model::cable::StaySpec;
-    use crate::model::{Material, Section};
 
     /// A beam with a rigid-link offset anchor, a stay to it and a spring.
     fn model() -> Model {
         let mut m = Model::new();
-        let mat = m
-            .add_material(Material {
-                e: 2e11,
-                nu: 0.3,
-                rho: 7850.0,
-            })
-            .unwrap();
-        let sec = m
-            .add_section(Section {
-                a: 0.05,
-                iy: 2e-3,
-                iz: 3e-3,
-                j: 1e-3,
-                ip: 5e-3,
-                extra_mass: 0.0,
-            })
-            .unwrap();
+        let (mat, sec) = crate::model::fixtures::steel_section(&mut m);
         let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
         let b = m.add_node([10.0, 0.0, 0.0]).unwrap();
         let c = m.add_node([20.0, 0.0, 0.0]).unwrap();

@@ -133,28 +133,11 @@ mod tests {
     use super::vec3::{exp_so3, mat_mul};
     use super::*;
     use crate::model::cable::StaySpec;
-    use crate::model::{Material, Section};
 
     /// One element of each kind: a beam, a one-segment stay, a spring.
     fn model() -> Model {
         let mut m = Model::new();
-        let mat = m
-            .add_material(Material {
-                e: 2e11,
-                nu: 0.3,
-                rho: 7850.0,
-            })
-            .unwrap();
-        let sec = m
-            .add_section(Section {
-                a: 0.05,
-                iy: 2e-3,
-                iz: 3e-3,
-                j: 1e-3,
-                ip: 5e-3,
-                extra_mass: 0.0,
-            })
-            .unwrap();
+        let (mat, sec) = crate::model::fixtures::steel_section(&mut m);
         let n: Vec<usize> = [
             [0.0, 0.0, 0.0],
             [6.0, 1.0, 2.0],
