@@ -232,7 +232,7 @@ pub fn segment_force(model: &Model, state: &State, e: usize) -> f64 {
     }
 }
 
-/// Axial strain of the material of element `e` at `state` (see [`Element::axial_strain`]).
+/// Axial strain of the material of element `e` at `state` (see [`crate::model::element::Element::axial_strain`]).
 pub fn axial_strain(model: &Model, state: &State, e: usize) -> f64 {
     let el = model.elements[e].element();
     el.axial_strain(model, &state.trial(model, el), &state.elements[e])
