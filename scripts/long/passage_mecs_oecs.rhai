@@ -6,7 +6,7 @@
 // acceleration at the west midspan, the tension of the longest stay, and the wheel forces
 // of the first wheelset (left wheel).
 //
-//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 15 minutes)
+//   cargo run --release -- run scripts/long/passage_mecs_oecs.rhai   (about 20 minutes)
 //
 // Why 60 km/h and not the paper's 120: the C80 preset now has friction wedges and
 // independent side frames (docs/vehicles.md), which made its vertical ride healthy, but on
