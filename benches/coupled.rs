@@ -146,6 +146,10 @@ impl Interaction for Timed<'_> {
         self.inner.set_step(h)
     }
 
+    fn accepts_stalls(&self) -> bool {
+        self.inner.accepts_stalls()
+    }
+
     fn describe(&self) -> String {
         self.inner.describe()
     }

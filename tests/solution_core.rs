@@ -481,8 +481,11 @@ struct Follower {
     /// Stall on full steps (settle in sub-steps), or on every step.
     stall_full: bool,
     stall_always: bool,
+    /// Accept a step that still stalls at the smallest sub-step.
+    accept: bool,
     sizes: Vec<f64>,
     reverts: usize,
+    commits: usize,
 }
 
 impl Follower {
@@ -497,8 +500,10 @@ impl Follower {
             dt,
             stall_full: false,
             stall_always: false,
+            accept: false,
             sizes: Vec::new(),
             reverts: 0,
+            commits: 0,
         }
     }
 }
@@ -543,8 +548,13 @@ impl Interaction for Follower {
         Ok(())
     }
 
+    fn accepts_stalls(&self) -> bool {
+        self.accept
+    }
+
     fn commit(&mut self) {
         self.committed = self.load;
+        self.commits += 1;
     }
 
     fn revert(&mut self) {
@@ -868,4 +878,24 @@ fn line_search_tames_a_soft_first_tangent() {
             rep.iterations
         );
     }
+}
+
+/// Requirement: with stalls accepted, a step that stalls at every sub-step is accepted at
+/// the smallest one (dt/8 after three cuts), never at a larger one, and the step ends at dt
+/// with the step size restored.
+#[test]
+fn stalls_are_accepted_only_at_the_smallest_sub_step() {
+    let (m, k, c, f0, dt) = (1e3, 4e6, 1e6, 1e4, 1e-3);
+    let md = mass_on_spring(m, k);
+    let st = State::undeformed(&md);
+    let (mut nm, mut ts) = Newmark::new(&md, &st, &coupled_options(dt)).unwrap();
+    let mut f = Follower::new(f0, c, dt);
+    f.stall_always = true;
+    f.accept = true;
+    nm.step_coupled(&mut ts, &mut f).unwrap();
+    assert!((ts.time - dt).abs() < 1e-15);
+    assert_eq!(f.h, dt, "the step size is restored");
+    assert_eq!(f.sizes[..3], [dt / 2.0, dt / 4.0, dt / 8.0]);
+    // every accepted sub-step was one of the smallest: eight of dt/8
+    assert_eq!(f.commits, 8, "sizes {:?}", f.sizes);
 }

@@ -237,17 +237,18 @@ pub struct TrainOnRails {
     /// Steps accepted stalled, and the largest force mismatch left.
     pub stalled: (usize, f64),
     accept_stalls: bool,
-    /// Stalled steps accepted since the last [`TrainOnRails::take_stalls`]: (time, wheel,
-    /// force mismatch N).
+    /// The stall of the step under way, if its last update stalled: (time, wheel, force
+    /// mismatch N).
+    stall_now: Option<(f64, usize, f64)>,
+    /// Stalled steps accepted since the last [`TrainOnRails::take_stalls`].
     stall_log: Vec<(f64, usize, f64)>,
     /// End time of the step under way, and of the last two committed steps (the load
     /// prediction extrapolates over them).
     t_trial: f64,
     t_committed: f64,
     t_before: f64,
-    /// The step size in force (dt, or a sub-step), and the smallest sub-step allowed.
+    /// The step size in force (dt, or a sub-step).
     h: f64,
-    h_min: f64,
 }
 
 /// The six motions of node `n`: displacement and rotation vector.
@@ -367,12 +368,12 @@ impl TrainOnRails {
             calm: 0,
             stalled: (0, 0.0),
             accept_stalls: opts.accept_stalls,
+            stall_now: None,
             stall_log: Vec::new(),
             t_trial: 0.0,
             t_committed: 0.0,
             t_before: 0.0,
             h: dt,
-            h_min: dt / 2f64.powi(opts.transient.max_cuts as i32),
         })
     }
 
@@ -551,6 +552,7 @@ impl Interaction for TrainOnRails {
         self.place(t1);
         self.iter = 0;
         self.calm = 0;
+        self.stall_now = None;
         self.t_trial = t1;
         // linear extrapolation in time from the last two steps (constant on the first: the
         // static start leaves both at t = 0)
@@ -578,6 +580,7 @@ impl Interaction for TrainOnRails {
         changes: &mut Vec<(usize, NodeVec)>,
     ) -> Result<Coupling> {
         self.iter += 1;
+        self.stall_now = None;
         if self.iter == 1 {
             // the bridge has not yet moved with the predicted loads
             return Ok(Coupling::Moving);
@@ -619,14 +622,8 @@ impl Interaction for TrainOnRails {
         }
         self.calm = if at_rest { self.calm + 1 } else { 0 };
         if self.calm >= STALL_TRIALS {
-            // retried in sub-steps first; accepted (if at all) only at the smallest
-            if !(self.accept_stalls && self.h <= self.h_min * (1.0 + 1e-9)) {
-                return Ok(Coupling::Stalled);
-            }
-            self.stalled.0 += 1;
-            self.stalled.1 = self.stalled.1.max(worst.1);
-            self.stall_log.push((t1, worst.0, worst.1));
-            return Ok(Coupling::Settled);
+            self.stall_now = Some((t1, worst.0, worst.1));
+            return Ok(Coupling::Stalled);
         }
         self.iqn.update(&mut self.x, &self.xt);
         for k in 0..self.load.len() {
@@ -657,7 +654,17 @@ impl Interaction for TrainOnRails {
         Ok(())
     }
 
+    fn accepts_stalls(&self) -> bool {
+        self.accept_stalls
+    }
+
     fn commit(&mut self) {
+        // committed after a stall: the step was accepted stalled
+        if let Some(stall) = self.stall_now.take() {
+            self.stalled.0 += 1;
+            self.stalled.1 = self.stalled.1.max(stall.2);
+            self.stall_log.push(stall);
+        }
         self.train.commit();
         self.before.copy_from_slice(&self.committed);
         self.committed.copy_from_slice(&self.load);

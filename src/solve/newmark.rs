@@ -498,6 +498,12 @@ pub trait Interaction {
     /// The following steps have size `h` (a step cut into sub-steps, or back to `dt`).
     fn set_step(&mut self, h: f64) -> Result<()>;
 
+    /// Whether a step that still stalls at the smallest sub-step is accepted as it stands
+    /// (then [`Interaction::commit`] follows [`Coupling::Stalled`]) rather than an error.
+    fn accepts_stalls(&self) -> bool {
+        false
+    }
+
     /// The step converged: accept the interaction's trial state.
     fn commit(&mut self);
 
@@ -935,6 +941,7 @@ impl<'m> Newmark<'m> {
         h: f64,
         t1: f64,
         mut inter: Option<&mut dyn Interaction>,
+        accept_stall: bool,
     ) -> std::result::Result<(), StepFailure> {
         self.load_at(t1);
         if let Some(i) = inter.as_deref_mut() {
@@ -978,6 +985,7 @@ impl<'m> Newmark<'m> {
                     {
                         Coupling::Moving => false,
                         Coupling::Settled => true,
+                        Coupling::Stalled if accept_stall => true,
                         Coupling::Stalled => return Err(StepFailure::Stalled),
                     };
                     if known.is_some() && !self.changes.is_empty() {
@@ -1112,7 +1120,7 @@ impl<'m> Newmark<'m> {
             } else {
                 ts.time + h
             };
-            match self.try_step(ts, h, t1, None) {
+            match self.try_step(ts, h, t1, None, false) {
                 Ok(()) => {
                     self.commit(ts, t1);
                     self.stats.substeps += 1;
@@ -1181,7 +1189,10 @@ impl Newmark<'_> {
             } else {
                 ts.time + hs
             };
-            match self.try_step(ts, hs, t1, Some(&mut *inter)) {
+            // a step that stalls even at the smallest sub-step is accepted if the
+            // interaction says so
+            let accept_stall = control.exhausted() && inter.accepts_stalls();
+            match self.try_step(ts, hs, t1, Some(&mut *inter), accept_stall) {
                 Ok(()) => {
                     self.commit(ts, t1);
                     inter.commit();

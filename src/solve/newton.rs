@@ -114,6 +114,11 @@ impl StepControl {
         self.level
     }
 
+    /// Whether every halving allowed is in force (a failure now is final).
+    pub(crate) fn exhausted(&self) -> bool {
+        self.level >= self.max_cuts
+    }
+
     /// An increment converged; returns whether the size grew.
     pub(crate) fn converged(&mut self) -> bool {
         self.successes += 1;
@@ -129,7 +134,7 @@ impl StepControl {
     /// An increment failed: halve it, or return false when no halving is left.
     pub(crate) fn failed(&mut self) -> bool {
         self.successes = 0;
-        if self.level >= self.max_cuts {
+        if self.exhausted() {
             return false;
         }
         self.level += 1;
@@ -149,6 +154,7 @@ mod tests {
         let mut c = StepControl::new(1.0, 2);
         assert!(c.failed());
         assert!(c.failed());
+        assert!(c.exhausted());
         assert!(!c.failed(), "two halvings allowed");
         assert_eq!(c.size(), 0.25);
         for _ in 0..3 {
