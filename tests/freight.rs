@@ -294,34 +294,16 @@ fn bench_31_wagons_with_and_without_wedges() {
     // The cost of the friction wedges per vehicle and step: 31 C80 wagons on FRA class 5 at
     // 80 km/h, with the wedges and with them taken out (everything else alike). Run with
     // `cargo test --release --test freight bench -- --ignored --nocapture`.
-    use stayrail::track::irregularity::{Irregularity, Spectrum};
-    use stayrail::train::run::{run, RunOptions};
     use stayrail::train::Train;
-    let irr = Arc::new(Irregularity::generate(Spectrum::Fra(5), 1, 1000.0, [1.0, 150.0]).unwrap());
     for wedges in [false, true, false, true] {
         let mut p = c80();
         if !wedges {
             p.wedge = None;
         }
         let train = Train::new(vec![p; 31], &[0.0; 30]).unwrap();
-        let opts = RunOptions {
-            speed: 80.0 / 3.6,
-            distance: 50.0,
-            dt: 5e-4,
-            irregularity: Some(irr.clone()),
-            contacts: vec![worn(); 31],
-            lead_in: 10.0,
-            record_dt: 5e-3,
-            strict: false,
-        };
-        let t0 = std::time::Instant::now();
-        let r = run(&train, &opts).unwrap();
-        let el = t0.elapsed().as_secs_f64();
+        let (steps, us, it) = common::time_31(&train, 80.0 / 3.6, worn());
         println!(
-            "31 wagons, wedges {wedges}: {} steps, {:.1} µs per vehicle per step, {:.2} Newton iterations per vehicle-step",
-            r.steps,
-            el * 1e6 / (r.steps as f64 * 31.0),
-            r.iterations as f64 / (r.steps as f64 * 31.0)
+            "31 wagons, wedges {wedges}: {steps} steps, {us:.1} µs per vehicle per step, {it:.2} Newton iterations per vehicle-step"
         );
     }
 }

@@ -357,28 +357,10 @@ fn v_static(v: &VehicleParams) -> f64 {
 #[test]
 #[ignore]
 fn bench_31_vehicles() {
-    use stayrail::train::run::{run, RunOptions};
-    let vehicles = vec![car(); 31];
-    let train = Train::new(vehicles, &vec![0.0; 30]).unwrap();
-    let irr = Arc::new(Irregularity::generate(Spectrum::Fra(5), 1, 1000.0, [1.0, 150.0]).unwrap());
-    let opts = RunOptions {
-        speed: 33.3,
-        distance: 50.0,
-        dt: 5e-4,
-        irregularity: Some(irr),
-        contacts: vec![worn_model(); 31],
-        lead_in: 10.0,
-        record_dt: 5e-3,
-        strict: false,
-    };
-    let t0 = std::time::Instant::now();
-    let r = run(&train, &opts).unwrap();
-    let el = t0.elapsed().as_secs_f64();
-    let per = el * 1e6 / (r.steps as f64 * 31.0);
+    let train = Train::new(vec![car(); 31], &[0.0; 30]).unwrap();
+    let (steps, us, it) = common::time_31(&train, 33.3, worn_model());
     println!(
-        "31 vehicles, {} steps: {el:.2} s, {per:.1} µs per vehicle per step, {:.2} Newton iterations per vehicle-step",
-        r.steps,
-        r.iterations as f64 / (r.steps as f64 * 31.0)
+        "31 vehicles, {steps} steps: {us:.1} µs per vehicle per step, {it:.2} Newton iterations per vehicle-step"
     );
 }
 

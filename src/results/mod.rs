@@ -11,6 +11,7 @@
 //! (`v_s = v_m + ω × r`, `a_s = a_m + α × r + ω × (ω × r)`).
 
 use crate::model::element::vec3::{cross, mat_vec};
+use crate::model::element::{cable, ElementState};
 use crate::model::{Model, DOF_NAMES};
 use crate::output::tmp_path;
 use crate::solve::assembly::Assembler;
@@ -228,11 +229,12 @@ impl Recorder {
                 }
             }
             for &(e, slack) in &self.segments {
+                // the committed elastic force is the force at this (converged) state
                 let p = match st.elements[e] {
-                    crate::model::element::ElementState::Cable(c) => c.force,
-                    crate::model::element::ElementState::None => 0.0,
+                    ElementState::Cable(c) => cable::carried(slack, c.force),
+                    ElementState::None => 0.0,
                 };
-                write!(self.out, ",{}", if slack { p.max(0.0) } else { p })?;
+                write!(self.out, ",{p}")?;
             }
             writeln!(self.out)
         })();

@@ -550,7 +550,8 @@ pub struct Newmark<'m> {
     factor_h: f64,
     /// The largest force scale met so far (the residual test is relative to it).
     f_ref: f64,
-    l_ref: f64,
+    /// The convergence test of the options on this model.
+    test: ConvergenceTest,
     t0: f64,
     /// Counters of the run so far.
     pub stats: RunStats,
@@ -627,7 +628,11 @@ impl<'m> Newmark<'m> {
             committed: state.clone(),
             factor_h: f64::NAN,
             f_ref: 0.0,
-            l_ref: model_size(model),
+            test: ConvergenceTest {
+                tol_force: opts.tol_force,
+                tol_disp: opts.tol_disp,
+                l_ref: model_size(model),
+            },
             t0: 0.0,
             stats: RunStats {
                 dofs: neq,
@@ -884,15 +889,6 @@ impl<'m> Newmark<'m> {
         (norm2(&self.r) / scale, scale)
     }
 
-    /// The convergence test of the options on this model.
-    fn test(&self) -> ConvergenceTest {
-        ConvergenceTest {
-            tol_force: self.opts.tol_force,
-            tol_disp: self.opts.tol_disp,
-            l_ref: self.l_ref,
-        }
-    }
-
     /// Add the interaction's load changes to the external load and to the residual, where
     /// the external load enters with the factor 1 + α.
     fn apply_changes(&mut self) {
@@ -950,7 +946,7 @@ impl<'m> Newmark<'m> {
         self.delta.fill(0.0);
         let opts = &self.opts;
         let (tol_f, max_iter, newton) = (opts.tol_force, opts.max_iter, opts.newton);
-        let test = self.test();
+        let test = self.test;
         let mut dx_ok = false;
         let mut first = f64::NAN;
         let mut prev = f64::INFINITY;
@@ -1140,7 +1136,7 @@ impl<'m> Newmark<'m> {
                             ts.step + 1,
                             t1,
                             self.opts.max_cuts,
-                            self.test().describe()
+                            self.test.describe()
                         )));
                     }
                     self.stats.cuts += 1;
@@ -1220,7 +1216,7 @@ impl Newmark<'_> {
                                 format!(
                                     "did not converge in {} iterations: bridge relative residual {rel:.3e} (worst DOF node {node} {dof}; {})",
                                     self.opts.max_iter,
-                                    self.test().describe()
+                                    self.test.describe()
                                 )
                             }
                             _ => format!("stalled: the rails under the wheels came to rest while a wheel force kept switching for {STALL_TRIALS} trials (a contact patch appearing and vanishing)"),

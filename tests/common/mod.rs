@@ -29,3 +29,36 @@ pub fn preset(name: &str) -> VehicleParams {
         .unwrap_or_else(|e| panic!("the stdlib preset {name}: {e}"))
         .params
 }
+
+/// The cost of a rigid-track run of 31 vehicles: `train` over 50 m at `speed` (m/s) with
+/// dt = 0.5 ms on a 1000 m FRA class 5 sample (seed 1), every vehicle on `contact`.
+/// Returns (steps, µs per vehicle per step, Newton iterations per vehicle-step). For the
+/// ignored benchmarks, never a timed assertion.
+#[allow(dead_code)]
+pub fn time_31(
+    train: &stayrail::train::Train,
+    speed: f64,
+    contact: Arc<ContactModel>,
+) -> (usize, f64, f64) {
+    use stayrail::track::irregularity::{Irregularity, Spectrum};
+    use stayrail::train::run::{run, RunOptions};
+    let irr = Irregularity::generate(Spectrum::Fra(5), 1, 1000.0, [1.0, 150.0]).unwrap();
+    let opts = RunOptions {
+        speed,
+        distance: 50.0,
+        dt: 5e-4,
+        irregularity: Some(Arc::new(irr)),
+        contacts: vec![contact; 31],
+        lead_in: 10.0,
+        record_dt: 5e-3,
+        strict: false,
+    };
+    let t0 = std::time::Instant::now();
+    let r = run(train, &opts).unwrap();
+    let vehicle_steps = r.steps as f64 * 31.0;
+    (
+        r.steps,
+        t0.elapsed().as_secs_f64() * 1e6 / vehicle_steps,
+        r.iterations as f64 / vehicle_steps,
+    )
+}

@@ -62,15 +62,20 @@ pub fn elastic_force(p: &CableProps, c: &CableCommit, e: f64) -> f64 {
     c.force + c.modulus * p.area / p.l0 * (e - c.elongation)
 }
 
+/// The force a cable with elastic force `elastic` carries: none while a slack
+/// (tension-only) cable would be compressed.
+pub fn carried(slack: bool, elastic: f64) -> f64 {
+    if slack && elastic < 0.0 {
+        0.0
+    } else {
+        elastic
+    }
+}
+
 /// The basic force at elongation `e = L − L0` from the committed state: the elastic force,
 /// or none while a slack cable would be compressed.
 pub fn basic_force(p: &CableProps, c: &CableCommit, e: f64) -> f64 {
-    let f = elastic_force(p, c, e);
-    if p.slack && f < 0.0 {
-        0.0
-    } else {
-        f
-    }
+    carried(p.slack, elastic_force(p, c, e))
 }
 
 /// Resisting force (node 1 then node 2, global) for chord `d0` as built and end
