@@ -44,6 +44,12 @@ impl State {
     /// Bring a state made for a smaller model up to `model` (nodes and elements added since
     /// start undeformed).
     pub fn extend_to(&mut self, model: &Model) {
+        if self.u.len() == model.nodes.len()
+            && self.elements.len() == model.elements.len()
+            && self.applied.len() == model.nodes.len()
+        {
+            return;
+        }
         let fresh = State::undeformed(model);
         self.u.extend_from_slice(&fresh.u[self.u.len()..]);
         self.rot.extend_from_slice(&fresh.rot[self.rot.len()..]);
