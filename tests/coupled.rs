@@ -252,11 +252,16 @@ fn default_coupling_tolerances_give_the_converged_answer() {
 }
 
 /// Requirement: a step that will not converge stops the passage with the time, the bridge
-/// residual and the worst wheel with its force change; wrong options are named.
+/// residual and the worst wheel with its force change; wrong options are errors that name
+/// the option.
 #[test]
 fn passage_errors_name_the_step_the_wheel_and_the_option() {
-    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
-           b.m.passage(tr, #{ track: b.t, speed: 50.0, max_iter: 2, start: 40.0 });"#);
+    let r = eval(
+        r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, max_iter: 2, start: 40.0 });
+           #{ e: p.stopped().reason }"#,
+    );
+    let e = r["e"].clone().into_string().unwrap();
     assert!(
         e.contains("coupled step 1 (t = 0.000125 s) did not converge in 2 iterations")
             && e.contains("with the step cut 3 times (to 1.250e-4 s)")
@@ -286,5 +291,63 @@ fn passage_errors_name_the_step_the_wheel_and_the_option() {
     assert!(
         e.contains("a standing train (speed 0) needs a 'duration'"),
         "{e}"
+    );
+}
+
+/// Requirement: a passage that stops keeps, and returns, what it computed up to the stop:
+/// the bridge's and the train's records of every converged step, its statistics and where
+/// and why it stopped. (With `max_iter: 3` and no step cuts, step 4 of this passage cannot
+/// converge; records every 2 steps, so the last converged state, step 3, is added at the
+/// stop.)
+#[test]
+fn a_passage_that_stops_returns_what_it_computed() {
+    let r = eval(
+        r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           let mid = b.d[15];
+           let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, max_iter: 3, max_cuts: 0,
+                                      record: #{ nodes: [mid] }, record_dt: 0.002 });
+           let s = p.stopped();
+           #{ step: s.step, steps: s.steps, time: s.time, reason: s.reason, message: s.message,
+              times: p.time(), uz: p.disp(mid, "uz").len(), wheel: p.history("P", 0).len(),
+              done: p.stats().steps, complete: b.m.passage(tr, #{ track: b.t, speed: 50.0,
+                                                                 duration: 0.002 }).stopped() }"#,
+    );
+    assert_eq!(r["step"].as_int().unwrap(), 3);
+    assert_eq!(r["steps"].as_int().unwrap(), 1608);
+    assert_eq!(r["done"].as_int().unwrap(), 3);
+    assert!((num(&r, "time") - 0.003).abs() < 1e-12);
+    let reason = r["reason"].clone().into_string().unwrap();
+    assert!(
+        reason.starts_with(
+            "passage: coupled step 4 (t = 0.004000 s) did not converge in 3 iterations"
+        ),
+        "{reason}"
+    );
+    let message = r["message"].clone().into_string().unwrap();
+    assert!(
+        message.starts_with(
+            "stopped at t = 0.0030 s after 3 of 1608 steps; the results cover 0 to 0.0030 s."
+        ),
+        "{message}"
+    );
+    let times: Vec<f64> = r["times"]
+        .clone()
+        .into_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_float().unwrap())
+        .collect();
+    assert_eq!(times.len(), 3, "{times:?}");
+    assert!(
+        (times[0]).abs() < 1e-12
+            && (times[1] - 0.002).abs() < 1e-12
+            && (times[2] - 0.003).abs() < 1e-12,
+        "{times:?}"
+    );
+    assert_eq!(r["uz"].as_int().unwrap(), 3);
+    assert_eq!(r["wheel"].as_int().unwrap(), 3);
+    assert!(
+        r["complete"].is_unit(),
+        "a passage that went the whole way has no stop"
     );
 }

@@ -872,3 +872,50 @@ fn axle_between_nodes_loads_through_shape_functions() {
         );
     }
 }
+
+/// Requirement: a run whose step cannot converge, even in sub-steps, stops there and keeps
+/// what it computed: every converged record, its statistics, and where and why it stopped.
+/// (An SDOF at rest converges without iterating; a load step from t = 0.05 s needs a
+/// Newton iteration that `max_iter: 1` does not allow.)
+#[test]
+fn a_run_that_stops_keeps_its_converged_records() {
+    let md = sdof(1.0, 100.0, 0.0);
+    let mut opts = quiet(0.01, 0.2);
+    opts.max_iter = 1;
+    opts.max_cuts = 1;
+    opts.loads = vec![TimeLoad {
+        node: 1,
+        dof: 0,
+        times: vec![0.0, 0.05, 0.051, 1.0],
+        values: vec![0.0, 0.0, 10.0, 10.0],
+    }];
+    let dir = std::env::temp_dir().join(format!("stayrail-stop-{}", std::process::id()));
+    let file = dir.join("run.csv");
+    let rec = RecordSpec {
+        nodes: vec![1],
+        cables: vec![],
+        file: file.clone(),
+    };
+    let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
+    let stop = h.stopped().expect("the run stops at the load step");
+    assert_eq!((stop.step, stop.steps), (5, 20));
+    assert!((stop.time - 0.05).abs() < 1e-12, "{}", stop.time);
+    assert!(
+        stop.reason.contains("transient: step 6 (t = 0.055"),
+        "{}",
+        stop.reason
+    );
+    assert!(
+        stop.to_string().starts_with(
+            "stopped at t = 0.0500 s after 5 of 20 steps; the results cover 0 to 0.0500 s."
+        ),
+        "{stop}"
+    );
+    assert_eq!(h.stats().steps, 5);
+    // the records up to the stop are whole and in the result file
+    let t = h.time().unwrap();
+    assert_eq!(t.len(), 6);
+    assert!((t[5] - 0.05).abs() < 1e-12);
+    assert!(file.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

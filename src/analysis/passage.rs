@@ -52,7 +52,7 @@
 
 use crate::contact::{ContactModel, RailState};
 use crate::model::Model;
-use crate::results::{History, Progress, RecordSpec, Recorder, RunStats};
+use crate::results::{History, Progress, RecordSpec, Recorder, RunStats, Stop};
 use crate::solve::assembly::{Assembler, NodeVec};
 use crate::solve::beamline::{BeamLine, PointMap};
 use crate::solve::iqn::Iqn;
@@ -178,6 +178,14 @@ pub struct Passage {
     pub train: RunResult,
     /// Counters.
     pub stats: PassageStats,
+}
+
+impl Passage {
+    /// Where and why the passage stopped before the train left the bridge; `None` for a
+    /// passage that went the whole way.
+    pub fn stopped(&self) -> Option<&Stop> {
+        self.bridge.stopped()
+    }
 }
 
 /// Damping of a wheel force's residual before the quasi-Newton update has learnt its own
@@ -693,7 +701,11 @@ impl Interaction for TrainOnRails {
 }
 
 /// Run `train` over `rails` of `model` from the state `start` (usually the self-weight
-/// state), recording the bridge as `record` asks and the train's histories.
+/// state), recording the bridge as `record` asks and the train's histories. A step that
+/// does not converge, even in sub-steps, ends the run early: the passage then holds every
+/// converged record of the bridge and the train, their statistics, and where and why it
+/// stopped ([`Passage::stopped`]); bad input, a safety warning under `strict` and an
+/// interrupt are errors.
 pub fn passage(
     model: &Model,
     start: &State,
@@ -761,10 +773,24 @@ pub fn passage(
     rec.record(&nm.asm, &ts)?;
     trec.record(&coupling.train, 0.0, front0);
     let mut balance = 0.0f64;
+    let mut recorded = ts.time;
+    let mut stop = None;
     for n in 1..=steps {
-        if let Err(e) = nm.step_coupled(&mut ts, &mut coupling) {
-            progress.clear();
-            return Err(Error::NoConvergence(format!("passage: {e}")));
+        match nm.step_coupled(&mut ts, &mut coupling) {
+            Ok(()) => {}
+            Err(Error::NoConvergence(why)) => {
+                stop = Some(Stop {
+                    time: ts.time,
+                    step: ts.step,
+                    steps,
+                    reason: format!("passage: {why}"),
+                });
+                break;
+            }
+            Err(e) => {
+                progress.clear();
+                return Err(e);
+            }
         }
         for (t, wheel, mismatch) in coupling.take_stalls() {
             trec.stall(wheel, t, mismatch, coupling.force_tolerance());
@@ -777,8 +803,14 @@ pub fn passage(
         if n % every == 0 || n == steps {
             rec.record(&nm.asm, &ts)?;
             trec.record(&coupling.train, ts.time, front0 + v * ts.time);
+            recorded = ts.time;
         }
         progress.update(ts.step, ts.time);
+    }
+    // the last converged state, if the stop fell between records
+    if stop.is_some() && ts.time > recorded {
+        rec.record(&nm.asm, &ts)?;
+        trec.record(&coupling.train, ts.time, front0 + v * ts.time);
     }
     nm.stats.wall_time = wall.elapsed().as_secs_f64();
     progress.clear();
@@ -791,7 +823,8 @@ pub fn passage(
         balance,
     };
     progress.stage(&format!(
-        "passage: done, {} steps, {} coupling iterations (at most {} in a step), {} factorisations, {:.2} s",
+        "passage: {}, {} steps, {} coupling iterations (at most {} in a step), {} factorisations, {:.2} s",
+        if stop.is_some() { "stopped" } else { "done" },
         stats.run.steps, stats.coupling, stats.coupling_max, stats.run.factorizations, stats.run.wall_time
     ));
     if stats.stalled.0 > 0 {
@@ -804,7 +837,13 @@ pub fn passage(
     for w in &warnings {
         eprintln!("warning: {w}");
     }
-    let bridge = rec.finish(nm.stats, ts)?.with_warnings(warnings);
+    if let Some(s) = &stop {
+        eprintln!("warning: {s}");
+    }
+    let bridge = rec
+        .finish(nm.stats, ts)?
+        .with_warnings(warnings)
+        .with_stop(stop);
     Ok(Passage {
         bridge,
         train: trec.finish(),

@@ -2,14 +2,17 @@
 //! recorder streaming its records, progress on stderr, and the warnings of the run.
 
 use crate::model::Model;
-use crate::results::{History, Progress, RecordSpec, Recorder};
+use crate::results::{History, Progress, RecordSpec, Recorder, Stop};
 use crate::solve::newmark::{Newmark, TransientOptions};
 use crate::solve::State;
-use crate::Result;
+use crate::{Error, Result};
 use std::time::Instant;
 
 /// Run a transient analysis of `model` from `start` for `opts.duration`, recording as
-/// `record` asks (streamed to `record.file`), and return the history handle.
+/// `record` asks (streamed to `record.file`), and return the history handle. A step that
+/// does not converge ends the run early: the history then holds every converged record
+/// and says where and why it stopped ([`History::stopped`]); bad input and an interrupt
+/// are errors.
 pub fn transient(
     model: &Model,
     start: &State,
@@ -27,23 +30,52 @@ pub fn transient(
         nm.asm.neq()
     ));
     rec.record(&nm.asm, &ts)?;
+    let mut recorded = ts.time;
+    let mut stop = None;
     for _ in 0..steps {
-        if let Err(e) = nm.step(&mut ts) {
-            progress.clear();
-            return Err(e);
+        match nm.step(&mut ts) {
+            Ok(()) => {}
+            Err(Error::NoConvergence(why)) => {
+                stop = Some(Stop {
+                    time: ts.time,
+                    step: ts.step,
+                    steps,
+                    reason: format!("transient: {why}"),
+                });
+                break;
+            }
+            Err(e) => {
+                progress.clear();
+                return Err(e);
+            }
         }
         rec.record(&nm.asm, &ts)?;
+        recorded = ts.time;
         progress.update(ts.step, ts.time);
+    }
+    // sub-steps committed before the failure
+    if stop.is_some() && ts.time > recorded {
+        rec.record(&nm.asm, &ts)?;
     }
     nm.stats.wall_time = wall.elapsed().as_secs_f64();
     progress.clear();
     progress.stage(&format!(
-        "transient: done, {} steps, {} iterations, {} factorisations, {:.2} s",
-        nm.stats.steps, nm.stats.iterations, nm.stats.factorizations, nm.stats.wall_time
+        "transient: {}, {} steps, {} iterations, {} factorisations, {:.2} s",
+        if stop.is_some() { "stopped" } else { "done" },
+        nm.stats.steps,
+        nm.stats.iterations,
+        nm.stats.factorizations,
+        nm.stats.wall_time
     ));
     let warnings = nm.warnings();
     for w in &warnings {
         eprintln!("warning: {w}");
     }
-    Ok(rec.finish(nm.stats, ts)?.with_warnings(warnings))
+    if let Some(s) = &stop {
+        eprintln!("warning: {s}");
+    }
+    Ok(rec
+        .finish(nm.stats, ts)?
+        .with_warnings(warnings)
+        .with_stop(stop))
 }

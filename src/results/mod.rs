@@ -268,7 +268,32 @@ impl Recorder {
             stats,
             last,
             warnings: Vec::new(),
+            stopped: None,
         })
+    }
+}
+
+/// Why and where a run stopped before its end. The results of a stopped run are whole
+/// records up to `time`, the last state that converged.
+#[derive(Debug, Clone)]
+pub struct Stop {
+    /// Time of the last converged state (s).
+    pub time: f64,
+    /// Time steps completed.
+    pub step: usize,
+    /// Time steps the run was asked for.
+    pub steps: usize,
+    /// The failure that stopped it.
+    pub reason: String,
+}
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "stopped at t = {:.4} s after {} of {} steps; the results cover 0 to {:.4} s. {}",
+            self.time, self.step, self.steps, self.time, self.reason
+        )
     }
 }
 
@@ -283,6 +308,7 @@ pub struct History {
     stats: RunStats,
     last: TransientState,
     warnings: Vec<String>,
+    stopped: Option<Stop>,
 }
 
 impl History {
@@ -314,6 +340,18 @@ impl History {
     /// The history with `warnings` attached.
     pub fn with_warnings(mut self, warnings: Vec<String>) -> Self {
         self.warnings = warnings;
+        self
+    }
+
+    /// Where and why the run stopped before its end; `None` for a run that went the whole
+    /// way.
+    pub fn stopped(&self) -> Option<&Stop> {
+        self.stopped.as_ref()
+    }
+
+    /// The history of a run that stopped as `stop` says.
+    pub fn with_stop(mut self, stop: Option<Stop>) -> Self {
+        self.stopped = stop;
         self
     }
 

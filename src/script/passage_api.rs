@@ -308,6 +308,11 @@ pub fn register(api: &mut Api) {
     )
     .register_into_engine(api.engine, |p: &mut PassageRef| stats_map(&p.0));
 
+    api.reg("stopped", super::Doc::Overload)
+        .register_into_engine(api.engine, |p: &mut PassageRef| {
+            super::transient_api::stop_value(p.0.stopped())
+        });
+
     api.reg(
         "warnings",
         doc(

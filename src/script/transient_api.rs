@@ -8,7 +8,7 @@ use super::{doc, Api, OrRhai, Rr, ScriptEnv};
 use crate::analysis::transient::transient;
 use crate::output;
 use crate::plot::{line_chart, Chart, Series};
-use crate::results::{dof_index, History, Quantity, RecordSpec};
+use crate::results::{dof_index, History, Quantity, RecordSpec, Stop};
 use crate::solve::moving::{AxleLoads, MovingLoad};
 use crate::solve::newmark::{
     Damping, DampingRegion, Initial, NewtonMode, NodeValue, TimeLoad, TransientOptions,
@@ -279,6 +279,21 @@ fn run(m: &ModelRef, map: &Map, env: &ScriptEnv) -> Result<HistoryRef> {
     Ok(HistoryRef(Arc::new(transient(model, state, &opts, &spec)?)))
 }
 
+/// `()` for a run that went the whole way, else the map of [`Stop`]'s fields and its
+/// sentence.
+pub(super) fn stop_value(stop: Option<&Stop>) -> Dynamic {
+    let Some(s) = stop else {
+        return Dynamic::UNIT;
+    };
+    let mut m = Map::new();
+    m.insert("time".into(), s.time.into());
+    m.insert("step".into(), (s.step as i64).into());
+    m.insert("steps".into(), (s.steps as i64).into());
+    m.insert("reason".into(), s.reason.clone().into());
+    m.insert("message".into(), s.to_string().into());
+    m.into()
+}
+
 fn stats_map(h: &History) -> Map {
     let s = h.stats();
     let mut out = Map::new();
@@ -470,6 +485,17 @@ pub fn register(api: &mut Api) {
     .register_into_engine(api.engine, |h: &mut HistoryRef| -> Array {
         h.0.warnings().iter().map(|w| Dynamic::from(w.clone())).collect()
     });
+
+    api.reg(
+        "stopped",
+        doc(
+            "h.stopped(), p.stopped() -> () or #{ time, step, steps, reason, message }",
+            "Where and why a transient run or a passage stopped before its end: a step that did not converge, even in sub-steps, ends the run and keeps every converged record (a warning on stderr says so). () for a run that went the whole way; otherwise the time of the last converged state (s), the steps done and asked for, the failure, and a sentence for a report.",
+            example!("let s = h.stopped();
+if s != () { print(s.message); }"),
+        ),
+    )
+    .register_into_engine(api.engine, |h: &mut HistoryRef| stop_value(h.0.stopped()));
 
     let env = api.env.clone();
     api.reg("save_csv", super::Doc::Overload)
