@@ -899,3 +899,141 @@ fn stalls_are_accepted_only_at_the_smallest_sub_step() {
     // every accepted sub-step was one of the smallest: eight of dt/8
     assert_eq!(f.commits, 8, "sizes {:?}", f.sizes);
 }
+
+/// An asymmetric single-tower cable-stayed bridge (spans 60 + 100 m, one flexible tower
+/// free at its top, four stays forward, two back and a backstay to the anchor pier at
+/// x = 0), as Rhai source defining `bridge()`.
+const ASYMMETRIC: &str = r#"
+fn bridge() {
+    let m = model();
+    m.gravity(9.81);
+    let steel = material(#{ e: 2.06e11, rho: 7850.0 });
+    let conc = material(#{ e: 3.45e10, rho: 2500.0 });
+    let deck = section(#{ a: 0.6, iy: 1.2, iz: 20.0, j: 2.0, extra_mass: 8000.0 });
+    let leg = section(#{ a: 8.0, iy: 30.0, iz: 30.0, j: 40.0 });
+    let d = [];
+    for i in 0..=16 { d.push(m.node(i * 10.0, 0.0, 0.0)); }
+    for i in 0..16 { m.beam(d[i], d[i + 1], steel, deck); }
+    m.fix(d[0], "x y z rx");
+    m.fix(d[16], "y z rx");
+    let t = [];
+    for k in 0..=6 { t.push(m.node(60.0, 0.0, -10.0 + 10.0 * k)); }
+    for k in 0..6 { m.beam(t[k], t[k + 1], conc, leg, #{ up: [1.0, 0.0, 0.0] }); }
+    m.fix(t[0], "all");
+    m.spring(d[6], t[1], #{ kx: 1.0e3, ky: 1.0e10, kz: 1.0e10 });
+    let top = t[6];
+    let stay = #{ e: 1.95e11, area: 0.008, rho: 8500.0, tension: 3.0e6, segments: 6 };
+    let anchors = [d[2], d[4], d[8], d[10], d[12], d[14]];
+    let cables = [];
+    for a in anchors { cables.push(m.cable(top, a, stay)); }
+    let pier = m.node(0.0, 0.0, -5.0);
+    m.fix(pier, "all");
+    let back = m.cable(top, pier, #{ e: 1.95e11, area: 0.02, rho: 8500.0, tension: 9.0e6, segments: 8 });
+    #{ m: m, top: top, anchors: anchors, cables: cables, back: back, pier: pier }
+}
+fn mean(xs) { let s = 0.0; for x in xs { s += x; } s / xs.len() }
+"#;
+
+/// Requirement: the zero-displacement method can hold a tower top as well as level the
+/// deck anchors, with the backstay among its unknowns; on unequal spans the anchors alone
+/// leave the tower leaning. It can also target a cable's tension instead (a backstay over
+/// its pier, whose anchor cannot move), and a target no cable moves, or a count that does
+/// not match, is an error that names it.
+#[test]
+fn shape_holds_tower_tops_and_targets_tensions() {
+    let out = run(
+        "shape-hold",
+        &format!(
+            r#"{ASYMMETRIC}
+let b = bridge();
+b.m.shape(#{{ nodes: b.anchors, cables: b.cables, tol: 1e-5 }});
+print(`lean ${{b.m.disp(b.top)[0]}}`);
+
+let b = bridge();
+let cables = b.cables + [b.back];
+let r = b.m.shape(#{{ nodes: b.anchors, cables: cables, hold: [#{{ node: b.top, dof: "ux" }}], tol: 1e-5 }});
+let worst = 0.0;
+for a in b.anchors {{ worst = max(worst, b.m.disp(a)[2].abs()); }}
+print(`held ${{b.m.disp(b.top)[0]}} ${{worst}} ${{r.iterations}} ${{mean(b.m.tension(b.back))}}`);
+
+let b = bridge();
+let r = b.m.shape(#{{ nodes: b.anchors, cables: cables, tension: [#{{ cable: b.back, value: 1.0e7 }}], tol: 1e-5 }});
+print(`tension ${{mean(b.m.tension(b.back))}} ${{r.max_tension_error}} ${{r.iterations}}`);
+"#
+        ),
+    )
+    .unwrap();
+    let line = |key: &str| -> Vec<f64> {
+        out.lines()
+            .find(|l| l.starts_with(key))
+            .unwrap_or_else(|| panic!("{key} in {out}"))
+            .split_whitespace()
+            .skip(1)
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    eprintln!("{out}");
+    let lean = line("lean")[0];
+    assert!(
+        lean.abs() > 1e-3,
+        "unequal spans lean the free tower: {lean}"
+    );
+    let held = line("held");
+    assert!(held[0].abs() <= 1e-5, "tower top held: {}", held[0]);
+    assert!(held[1] <= 1e-5, "anchors level: {}", held[1]);
+    let t = line("tension");
+    assert!(
+        (t[0] / 1.0e7 - 1.0).abs() <= 1e-4,
+        "backstay tension {}",
+        t[0]
+    );
+    assert!(t[1] <= 1e-4);
+    // Newton on exact sensitivities: 3 static solutions each here
+    assert!(
+        t[2] <= 4.0 && held[2] <= 4.0,
+        "{} and {} iterations",
+        held[2],
+        t[2]
+    );
+
+    let e = run(
+        "shape-hold-err",
+        &format!(
+            r#"{ASYMMETRIC}
+let b = bridge();
+b.m.shape(#{{ nodes: b.anchors + [b.pier], cables: b.cables + [b.back] }});"#
+        ),
+    )
+    .unwrap_err();
+    // the pier is node 54: 17 deck, 7 tower and 6 × 5 inner stay nodes before it
+    assert!(
+        e.contains("shape: node 54 uz does not respond to any of the cables' initial forces (an anchor over a support?)"),
+        "{e}"
+    );
+    let e = run(
+        "shape-hold-err",
+        &format!(
+            r#"{ASYMMETRIC}
+let b = bridge();
+b.m.shape(#{{ nodes: b.anchors, cables: b.cables + [b.back] }});"#
+        ),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("shape: 6 targets (6 displacements, 0 tensions) but 7 cables; give one cable whose initial force is sought per target"),
+        "{e}"
+    );
+    let e = run(
+        "shape-hold-err",
+        &format!(
+            r#"{ASYMMETRIC}
+let b = bridge();
+b.m.shape(#{{ nodes: b.anchors, cables: b.cables + [b.back], hold: [#{{ node: b.top, dof: "rz" }}] }});"#
+        ),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("shape: hold[0]: 'dof' must be \"ux\", \"uy\" or \"uz\""),
+        "{e}"
+    );
+}

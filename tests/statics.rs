@@ -3,7 +3,7 @@
 
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{Material, Model, Section};
-use stayrail::solve::shape::{find_shape, ShapeOptions};
+use stayrail::solve::shape::{find_shape, ShapeOptions, ShapeTarget};
 use stayrail::solve::statics::{StaticSolver, StaticsOptions};
 use stayrail::solve::State;
 use stayrail::Error;
@@ -368,9 +368,10 @@ fn zero_displacement_method_levels_the_anchors() {
     let c2 = m.add_stay(top, d[3], spec).unwrap();
     m.set_gravity(9.81).unwrap();
     let opts = ShapeOptions {
-        nodes: vec![d[1], d[3]],
+        targets: ShapeTarget::level(&[d[1], d[3]]),
         stays: vec![c1, c2],
         tol: 1e-5,
+        tol_tension: 1e-4,
         max_iter: 20,
         statics: StaticsOptions {
             steps: 3,

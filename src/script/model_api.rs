@@ -3,12 +3,13 @@
 //! `m.mass`, `m.load`, `m.gravity`, `m.coords`, `m.cable_nodes`, `m.statics`, `st.disp`,
 //! `st.reaction`, `m.tension`, `m.shape`.
 
-use super::opts::{finite, index, indices, to_array, vec_n, Opts};
+use super::opts::{finite, index, to_array, vec_n, Opts};
 use super::{doc, Api, Doc, OrRhai, Rr};
 use crate::model::cable::StaySpec;
 use crate::model::{Material, Model, Section};
+use crate::results::dof_index;
 use crate::solve::assembly::NodeVec;
-use crate::solve::shape::{find_shape, ShapeOptions};
+use crate::solve::shape::{find_shape, ShapeOptions, ShapeTarget};
 use crate::solve::statics::{segment_force, Control, StaticSolver, StaticsOptions, StaticsReport};
 use crate::solve::State;
 use crate::{Error, Result};
@@ -193,6 +194,20 @@ fn tensions(s: &Session, stay: usize) -> Vec<f64> {
         .elements
         .iter()
         .map(|&e| segment_force(&s.model, &s.state, e))
+        .collect()
+}
+
+/// The maps of the array under `key` of shape's options (none when it is absent).
+fn target_maps(o: &Opts, key: &str) -> Result<Vec<Map>> {
+    let Some(v) = o.get(key) else {
+        return Ok(Vec::new());
+    };
+    let what = || Error::input(format!("shape: '{key}' must be an array of maps"));
+    v.clone()
+        .try_cast::<Array>()
+        .ok_or_else(what)?
+        .into_iter()
+        .map(|m| m.try_cast::<Map>().ok_or_else(what))
         .collect()
 }
 
@@ -614,24 +629,51 @@ pub fn register(api: &mut Api) {
     api.reg(
         "shape",
         doc(
-            "m.shape(#{ nodes, cables, tol, max_iter, steps }) -> #{ iterations, max_disp, tensions }",
-            "The zero-displacement initial-shape method (Zhu et al. 2019): find the initial force P0 of each cable (one unknown per cable) so that under self-weight each listed deck anchor node has |uz| ≤ tol (m, default 1e-4). nodes: the deck anchor nodes; cables: the cable tensioned for each node, in the same order (default: every cable in creation order). The model's cable tensions are updated and the self-weight state becomes the reference state. max_iter default 20, steps (load increments of each static solution) default 5.",
+            "m.shape(#{ nodes, cables, hold, tension, tol, tol_tension, max_iter, steps }) -> #{ iterations, max_disp, max_tension_error, tensions }",
+            "The zero-displacement initial-shape method (Zhu et al. 2019): find the initial force P0 of each listed cable (one unknown per cable) so that under self-weight the bridge stands in its design shape. Targets, one per cable: nodes: deck anchor nodes brought level (|uz| ≤ tol, m, default 1e-4); hold: [#{ node, dof, value }] nodes held in a direction (\"ux\", \"uy\" or \"uz\"; value default 0), such as a tower top held along the bridge with its backstay among the cables, so that unequal spans do not lean the towers; tension: [#{ cable, value }] cables whose mean tension over their segments is to be value (N, within tol_tension × value, default 1e-4), such as a cable anchored over a pier, whose anchor cannot move. cables: the cables whose P0 is sought, as many as the targets (default: every cable in creation order); cables left out keep their P0. The model's cable tensions are updated and the self-weight state becomes the reference state. max_iter default 20, steps (load increments of each static solution) default 5. A target that no cable moves, or a cable that would need a negative force, is an error that names it.",
             "let m = model();\nlet steel = material(#{ e: 2.0e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 0.002, iz: 0.01, j: 0.003, extra_mass: 2000 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(30, 0, 0);\nlet t = m.node(0, 0, 20);\nm.fix(a, \"all\");\nm.fix(t, \"all\");\nm.beam(a, b, steel, s);\nlet c = m.cable(t, b, #{ e: 1.95e11, area: 0.003, tension: 4e5, segments: 6 });\nm.gravity(9.81);\nlet r = m.shape(#{ nodes: [b], cables: [c], tol: 1e-5 });\nprint(r);",
         ),
     )
     .register_into_engine(api.engine, |m: &mut ModelRef, o: Map| -> Rr<Map> {
         let f = || -> Result<Map> {
-            let o = Opts::new(&o, "shape", &["nodes", "cables", "tol", "max_iter", "steps"])?;
-            let nodes = indices(o.req("nodes")?, "shape: 'nodes'")?;
+            let o = Opts::new(
+                &o,
+                "shape",
+                &["nodes", "cables", "hold", "tension", "tol", "tol_tension", "max_iter", "steps"],
+            )?;
+            let nodes = o.indices_opt("nodes")?.unwrap_or_default();
+            let mut targets = ShapeTarget::level(&nodes);
+            for (i, h) in target_maps(&o, "hold")?.iter().enumerate() {
+                let ctx = format!("shape: hold[{i}]");
+                let h = Opts::new(h, &ctx, &["node", "dof", "value"])?;
+                let dof = dof_index(&h.req_str("dof")?)?;
+                if dof > 2 {
+                    return Err(Error::input(format!("{ctx}: 'dof' must be \"ux\", \"uy\" or \"uz\"")));
+                }
+                targets.push(ShapeTarget::Disp {
+                    node: index(h.req("node")?, &format!("{ctx}: 'node'"))?,
+                    dof,
+                    value: h.num_or("value", 0.0)?,
+                });
+            }
+            for (i, t) in target_maps(&o, "tension")?.iter().enumerate() {
+                let ctx = format!("shape: tension[{i}]");
+                let t = Opts::new(t, &ctx, &["cable", "value"])?;
+                targets.push(ShapeTarget::Tension {
+                    stay: index(t.req("cable")?, &format!("{ctx}: 'cable'"))?,
+                    value: t.req_num("value")?,
+                });
+            }
             let mut s = m.write();
             let stays = match o.indices_opt("cables")? {
                 Some(c) => c,
                 None => (0..s.model.stays.len()).collect(),
             };
             let opts = ShapeOptions {
-                nodes,
+                targets,
                 stays,
                 tol: o.num_or("tol", 1e-4)?,
+                tol_tension: o.num_or("tol_tension", 1e-4)?,
                 max_iter: o.int_or("max_iter", 20)?,
                 statics: StaticsOptions {
                     steps: o.int_or("steps", 5)?,
@@ -643,6 +685,10 @@ pub fn register(api: &mut Api) {
             let mut out = Map::new();
             out.insert("iterations".into(), Dynamic::from_int(rep.iterations as i64));
             out.insert("max_disp".into(), Dynamic::from_float(rep.max_disp));
+            out.insert(
+                "max_tension_error".into(),
+                Dynamic::from_float(rep.max_tension_error),
+            );
             out.insert("tensions".into(), Dynamic::from_array(to_array(&rep.tensions)));
             Ok(out)
         };

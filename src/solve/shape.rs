@@ -1,29 +1,81 @@
 //! The zero-displacement initial-shape method (Zhu et al. 2019): find the initial force P0
-//! of each stay (one unknown per stay) such that, under self-weight, the stays' deck anchor
-//! nodes end with (near-)zero vertical displacement — the bridge stands in its design shape.
+//! of each stay (one unknown per stay) such that, under self-weight, the bridge stands in
+//! its design shape: the stays' deck anchors level (near-zero vertical displacement), and,
+//! where asked, tower tops held in place (the backstays and stabilising cables among the
+//! unknowns) and cables at a given tension (a cable whose anchors cannot move, over a pier).
 //!
 //! Each iteration solves the nonlinear statics from the undeformed state, then corrects P0
-//! by Newton's method on the anchor displacements. The sensitivity of the displacements to
-//! each stay's P0 comes from the converged tangent: `∂u/∂P0_j = −K⁻¹ ∂f_int/∂P0_j`, where
-//! `∂f_int/∂P0_j` is the pair of unit chord forces along every segment of stay j. One
-//! back-substitution per stay, no extra nonlinear solves.
+//! by a damped Newton step on the targets' residuals. The sensitivity of the displacements
+//! to each stay's P0 comes from the converged tangent: `∂u/∂P0_j = −K⁻¹ ∂f_int/∂P0_j`, where
+//! `∂f_int/∂P0_j` is the pair of unit chord forces along every segment of stay j; one
+//! back-substitution per stay, no extra nonlinear solves. A segment's force is
+//! `P = P0 + (E·A/L0)(L − L0)`, so its sensitivity is `δ_cj + (E·A/L0)·n·(∂u_2 − ∂u_1)/∂P0_j`.
 
 use super::state::State;
-use super::statics::{StaticSolver, StaticsOptions, StaticsReport};
+use super::statics::{segment_force, StaticSolver, StaticsOptions, StaticsReport};
 use crate::model::element::vec3::{norm, sub};
+use crate::model::element::ElementState;
 use crate::model::Model;
 use crate::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
+/// A condition the self-weight state must meet.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ShapeTarget {
+    /// Displacement `dof` (0 ux, 1 uy, 2 uz) of `node` equal to `value` (m): a deck
+    /// anchor level, a tower top held.
+    Disp {
+        /// Node id.
+        node: usize,
+        /// Direction 0..3.
+        dof: usize,
+        /// Displacement sought (m).
+        value: f64,
+    },
+    /// The mean force over the segments of stay `stay` equal to `value` (N).
+    Tension {
+        /// Stay (cable) id.
+        stay: usize,
+        /// Tension sought (N), positive.
+        value: f64,
+    },
+}
+
+impl ShapeTarget {
+    /// Zero vertical displacement at each of `nodes` (the deck anchors of the classic
+    /// method).
+    pub fn level(nodes: &[usize]) -> Vec<ShapeTarget> {
+        nodes
+            .iter()
+            .map(|&node| ShapeTarget::Disp {
+                node,
+                dof: 2,
+                value: 0.0,
+            })
+            .collect()
+    }
+
+    fn describe(&self) -> String {
+        match *self {
+            ShapeTarget::Disp { node, dof, .. } => {
+                format!("node {node} {}", ["ux", "uy", "uz"][dof.min(2)])
+            }
+            ShapeTarget::Tension { stay, .. } => format!("the tension of cable {stay}"),
+        }
+    }
+}
+
 /// Options of the shape-finding iteration.
 #[derive(Debug, Clone)]
 pub struct ShapeOptions {
-    /// Deck anchor nodes whose vertical displacement is driven to zero.
-    pub nodes: Vec<usize>,
-    /// The stay tensioned for each node (same length as `nodes`).
+    /// What the self-weight state must meet, one target per unknown stay.
+    pub targets: Vec<ShapeTarget>,
+    /// The stays whose initial force P0 is sought (as many as targets).
     pub stays: Vec<usize>,
-    /// Tolerance on |uz| (m).
+    /// Tolerance on a displacement target (m).
     pub tol: f64,
+    /// Tolerance on a tension target, relative to the tension sought.
+    pub tol_tension: f64,
     /// Iteration limit.
     pub max_iter: usize,
     /// Options of each static solution.
@@ -35,33 +87,90 @@ pub struct ShapeOptions {
 pub struct ShapeReport {
     /// Iterations (static solutions) made.
     pub iterations: usize,
-    /// Largest |uz| at the anchors after the last one (m).
+    /// Largest miss of a displacement target after the last one (m).
     pub max_disp: f64,
+    /// Largest miss of a tension target, relative to the tension sought.
+    pub max_tension_error: f64,
     /// Final P0 of each stay in `stays` (N).
     pub tensions: Vec<f64>,
     /// The last static solution's report.
     pub statics: StaticsReport,
 }
 
-/// Run the zero-displacement method on `model` (stay tensions updated in place); returns
-/// the report and the final self-weight state.
-pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport, State)> {
-    if opts.nodes.is_empty() {
-        return Err(Error::input("shape: 'nodes' is empty"));
+/// Mean force over the segments of `stay` at `state` (N).
+pub fn mean_tension(model: &Model, state: &State, stay: usize) -> f64 {
+    let el = &model.stays[stay].elements;
+    el.iter()
+        .map(|&e| segment_force(model, state, e))
+        .sum::<f64>()
+        / el.len() as f64
+}
+
+fn check(model: &Model, opts: &ShapeOptions) -> Result<()> {
+    if opts.targets.is_empty() {
+        return Err(Error::input(
+            "shape: no targets (give 'nodes', 'hold' or 'tension')",
+        ));
     }
-    if opts.nodes.len() != opts.stays.len() {
+    if opts.targets.len() != opts.stays.len() {
+        let count = |f: fn(&ShapeTarget) -> bool| opts.targets.iter().filter(|t| f(t)).count();
         return Err(Error::input(format!(
-            "shape: {} nodes but {} cables; give one deck anchor node per cable",
-            opts.nodes.len(),
+            "shape: {} targets ({} displacements, {} tensions) but {} cables; give one cable whose initial force is sought per target",
+            opts.targets.len(),
+            count(|t| matches!(t, ShapeTarget::Disp { .. })),
+            count(|t| matches!(t, ShapeTarget::Tension { .. })),
             opts.stays.len()
         )));
     }
-    for &n in &opts.nodes {
-        model.check_node("shape", n)?;
-    }
-    for &s in &opts.stays {
+    for (i, &s) in opts.stays.iter().enumerate() {
         model.check_stay("shape", s)?;
+        if opts.stays[..i].contains(&s) {
+            return Err(Error::input(format!(
+                "shape: cable {s} is listed twice in 'cables'"
+            )));
+        }
     }
+    for t in &opts.targets {
+        match *t {
+            ShapeTarget::Disp { node, dof, value } => {
+                model.check_node("shape", node)?;
+                if dof > 2 {
+                    return Err(Error::input(format!(
+                        "shape: node {node}: a target direction must be ux, uy or uz"
+                    )));
+                }
+                if !value.is_finite() {
+                    return Err(Error::input(format!(
+                        "shape: node {node}: the displacement sought is {value}"
+                    )));
+                }
+            }
+            ShapeTarget::Tension { stay, value } => {
+                model.check_stay("shape", stay)?;
+                if !(value > 0.0 && value.is_finite()) {
+                    return Err(Error::input(format!(
+                        "shape: the tension sought for cable {stay} must be > 0 N, got {value}"
+                    )));
+                }
+                if !opts.stays.contains(&stay) {
+                    return Err(Error::input(format!(
+                        "shape: cable {stay} has a tension target but is not among 'cables' (its own initial force is what sets its tension)"
+                    )));
+                }
+            }
+        }
+    }
+    if !(opts.tol > 0.0 && opts.tol_tension > 0.0) {
+        return Err(Error::input("shape: 'tol' and 'tol_tension' must be > 0"));
+    }
+    Ok(())
+}
+
+/// Run the zero-displacement method on `model` (stay tensions updated in place); returns
+/// the report and the final self-weight state.
+pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport, State)> {
+    check(model, opts)?;
+    let n = opts.targets.len();
     for it in 1..=opts.max_iter {
         let mut state = State::undeformed(model);
         // The solver borrows the model only until the tensions are corrected below.
@@ -70,60 +179,93 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
             let rep = solver.solve(&mut state, &opts.statics)?;
             (rep, sensitivities(&mut solver, &state, opts))
         };
-        let uz: Vec<f64> = opts.nodes.iter().map(|&k| state.u[k][2]).collect();
-        let max_disp = uz.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if max_disp <= opts.tol {
+        // residuals and their scales (the tolerances): converged when each is within one
+        let mut r = DVector::<f64>::zeros(n);
+        let mut scale = vec![0.0; n];
+        let (mut max_disp, mut max_tension_error) = (0.0f64, 0.0f64);
+        for (i, t) in opts.targets.iter().enumerate() {
+            match *t {
+                ShapeTarget::Disp { node, dof, value } => {
+                    r[i] = state.u[node][dof] - value;
+                    scale[i] = opts.tol;
+                    max_disp = max_disp.max(r[i].abs());
+                }
+                ShapeTarget::Tension { stay, value } => {
+                    r[i] = mean_tension(model, &state, stay) - value;
+                    scale[i] = opts.tol_tension * value;
+                    max_tension_error = max_tension_error.max(r[i].abs() / value);
+                }
+            }
+        }
+        if (0..n).all(|i| r[i].abs() <= scale[i]) {
             let tensions = opts.stays.iter().map(|&s| model.stays[s].tension).collect();
             return Ok((
                 ShapeReport {
                     iterations: it,
                     max_disp,
+                    max_tension_error,
                     tensions,
                     statics: rep,
                 },
                 state,
             ));
         }
-        // Damped (Levenberg–Marquardt) Newton step: (JᵀJ + μ·diag(JᵀJ)) ΔP = −Jᵀ·uz. Stays
+        // Each row in units of its tolerance, so that metres and newtons weigh alike.
+        let mut js = j;
+        for i in 0..n {
+            r[i] /= scale[i];
+            for k in 0..n {
+                js[(i, k)] /= scale[i];
+            }
+        }
+        let rows: Vec<f64> = (0..n).map(|i| js.row(i).norm()).collect();
+        let biggest = rows.iter().fold(0.0f64, |m, &x| m.max(x));
+        if let Some(i) = (0..n).find(|&i| rows[i] <= 1e-9 * biggest) {
+            return Err(Error::input(format!(
+                "shape: {} does not respond to any of the cables' initial forces (an anchor over a support?); leave its cable out of 'nodes' and 'cables', or give the cable's tension: tension: [#{{ cable, value }}]",
+                opts.targets[i].describe()
+            )));
+        }
+        // Damped (Levenberg–Marquardt) Newton step: (JᵀJ + μ·diag(JᵀJ)) ΔP = −Jᵀ·r. Stays
         // near a stiff support compete for the same load, so J is ill-conditioned along
         // their differences; the damping keeps those differences near their current values
-        // while the well-determined directions level the anchors.
-        let n = opts.nodes.len();
-        let rhs = -(j.transpose() * DVector::from_iterator(n, uz.iter().copied()));
-        let mut jtj = j.transpose() * &j;
+        // while the well-determined directions meet the targets.
+        let rhs = -(js.transpose() * &r);
+        let mut jtj = js.transpose() * &js;
         let dmax = jtj.diagonal().max();
         for k in 0..n {
             jtj[(k, k)] += 1e-4 * jtj[(k, k)].max(1e-12 * dmax);
         }
         let dp = jtj.lu().solve(&rhs).ok_or_else(|| {
             Error::input(
-                "shape: the anchor displacements do not respond independently to the stay tensions (check that each node is the deck anchor of its cable)",
+                "shape: the targets do not respond independently to the cables' initial forces (check that each target has a cable that moves it)",
             )
         })?;
         for (k, &s) in opts.stays.iter().enumerate() {
             let t = model.stays[s].tension + dp[k];
             if t <= 0.0 {
                 return Err(Error::input(format!(
-                    "shape: cable {s} would need a negative initial force ({t:.4e} N) to hold node {} level",
-                    opts.nodes[k]
+                    "shape: cable {s} would need a negative initial force ({t:.4e} N) to meet {}; give its tension instead (tension: [#{{ cable: {s}, value }}]) or leave it out",
+                    opts.targets[k].describe()
                 )));
             }
             model.stays[s].tension = t;
         }
     }
     Err(Error::NoConvergence(format!(
-        "shape: the anchor displacements did not fall below {} m in {} iterations",
-        opts.tol, opts.max_iter
+        "shape: the targets were not met within 'tol' ({} m) and 'tol_tension' ({}) in {} iterations",
+        opts.tol, opts.tol_tension, opts.max_iter
     )))
 }
 
-/// The sensitivity matrix `J[i][j] = ∂uz_i/∂P0_j` at the converged `state`, from the
-/// solver's last factorised tangent: `∂u/∂P0_j = −K⁻¹ ∂f_int/∂P0_j`, with `∂f_int/∂P0_j`
-/// the pair of unit chord forces (−n at the first node, +n at the second) along every
-/// segment of stay j.
+/// The sensitivity matrix `J[i][j]` of target i to the P0 of stay j at the converged
+/// `state`, from the solver's last factorised tangent: `∂u/∂P0_j = −K⁻¹ ∂f_int/∂P0_j`, with
+/// `∂f_int/∂P0_j` the pair of unit chord forces (−n at the first node, +n at the second)
+/// along every segment of stay j; a tension target's row follows from each segment's
+/// force law.
 fn sensitivities(solver: &mut StaticSolver, state: &State, opts: &ShapeOptions) -> DMatrix<f64> {
     let model = solver.model();
-    let n = opts.nodes.len();
+    let n = opts.targets.len();
     let mut j = DMatrix::<f64>::zeros(n, n);
     let mut fnode = vec![[0.0; 6]; model.nodes.len()];
     let mut b = vec![0.0; solver.asm.neq()];
@@ -142,8 +284,32 @@ fn sensitivities(solver: &mut StaticSolver, state: &State, opts: &ShapeOptions) 
         }
         solver.asm.gather(state, &mut fnode, &mut b);
         solver.solve_with_tangent(&mut b);
-        for (row, &node) in opts.nodes.iter().enumerate() {
-            j[(row, col)] = solver.asm.node_component(state, &b, node, 2);
+        let model = solver.model();
+        let du = |node: usize, k: usize| solver.asm.node_component(state, &b, node, k);
+        for (row, t) in opts.targets.iter().enumerate() {
+            j[(row, col)] = match *t {
+                ShapeTarget::Disp { node, dof, .. } => du(node, dof),
+                ShapeTarget::Tension { stay, .. } => {
+                    let el = &model.stays[stay].elements;
+                    let mut sum = 0.0;
+                    for &e in el {
+                        let [p, q] = model.elements[e].nodes();
+                        let ElementState::Cable(c) = state.elements[e] else {
+                            continue;
+                        };
+                        if model.stays[stay].slack && c.force <= 0.0 {
+                            continue; // a slack segment's force does not move
+                        }
+                        let d = sub(&state.position(model, q), &state.position(model, p));
+                        let l = norm(&d);
+                        let l0 = model.length_between([p, q]);
+                        let stretch: f64 = (0..3).map(|k| d[k] / l * (du(q, k) - du(p, k))).sum();
+                        sum += if stay == s { 1.0 } else { 0.0 }
+                            + c.modulus * model.stays[stay].area / l0 * stretch;
+                    }
+                    sum / el.len() as f64
+                }
+            };
         }
     }
     j
