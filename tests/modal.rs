@@ -9,7 +9,7 @@ use stayrail::model::{Material, Model, Section};
 use stayrail::solve::assembly::Assembler;
 use stayrail::solve::eigen::SymCsc;
 use stayrail::solve::linear::Factor;
-use stayrail::solve::modal::{self, Method, ModalOptions, ModeKind, Modes};
+use stayrail::solve::modal::{self, Method, ModalOptions, ModeDirection, ModeKind, Modes};
 use stayrail::solve::statics::{segment_force, StaticSolver, StaticsOptions};
 use stayrail::solve::State;
 use stayrail::Error;
@@ -157,6 +157,48 @@ fn simply_supported_beam_matches_euler_bernoulli() {
         assert_eq!(md.kind(i1).unwrap(), ModeKind::Global);
         assert!(md.sturm().passed(), "{:?}", md.sturm());
     }
+}
+
+/// Requirement: modes are classified by the direction they move the structure in: the
+/// first vertical, lateral, torsional and longitudinal modes of the simply supported beam
+/// (md.select) have the Euler–Bernoulli bending frequencies (π/L)²√(EI/ρA)/2π about each
+/// axis, St Venant's torsional frequency (1/2L)√(GJ/ρI_p) with both ends held in torsion,
+/// and the axial (1/4L)√(E/ρ) of a bar fixed along x at one end.
+#[test]
+fn modes_are_classified_by_direction() {
+    let (model, l, a, iy, iz) = simply_supported_beam();
+    let state = State::undeformed(&model);
+    let o = ModalOptions {
+        count: None,
+        below_hz: Some(40.0),
+        ..opts(0, Method::Lanczos)
+    };
+    let md = modal::modes(&model, &state, &o).unwrap();
+    let first = |d: ModeDirection| md.select(None, Some(d))[0];
+    let bending = |i: f64| (PI / l).powi(2) * (E * i / (RHO * a)).sqrt() / (2.0 * PI);
+    let g = E / (2.0 * 1.3);
+    let torsion = (g * 2e-5 / (RHO * (iy + iz))).sqrt() / (2.0 * l);
+    let axial = (E / RHO).sqrt() / (4.0 * l);
+    for (d, f_ref) in [
+        (ModeDirection::Vertical, bending(iy)),
+        (ModeDirection::Lateral, bending(iz)),
+        (ModeDirection::Torsional, torsion),
+        (ModeDirection::Longitudinal, axial),
+    ] {
+        let i = first(d);
+        let f = md.freq(i).unwrap();
+        println!("first {}: mode {i}, {f:.5} Hz vs {f_ref:.5} Hz", d.as_str());
+        assert!(rel(f, f_ref) < 2e-3, "{}: {f} vs {f_ref}", d.as_str());
+        assert!(md.direction_shares(i).unwrap().iter().any(|&s| s > 0.99));
+    }
+    // every mode of a beam without cables is global
+    assert_eq!(md.select(Some(ModeKind::Global), None).len(), md.count());
+    assert!(ModeDirection::parse("sideways")
+        .unwrap_err()
+        .to_string()
+        .contains(
+        "unknown mode direction 'sideways'; accepted: longitudinal, lateral, vertical, torsional"
+    ));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -1036,4 +1036,20 @@ b.m.shape(#{{ nodes: b.anchors, cables: b.cables + [b.back], hold: [#{{ node: b.
         e.contains("shape: hold[0]: 'dof' must be \"ux\", \"uy\" or \"uz\""),
         "{e}"
     );
+    // a backstay tension far below what balances the tower: the backstay would need a
+    // negative initial force
+    let e = run(
+        "shape-hold-err",
+        &format!(
+            r#"{ASYMMETRIC}
+let b = bridge();
+b.m.shape(#{{ nodes: b.anchors, cables: b.cables + [b.back], tension: [#{{ cable: b.back, value: 2.0e6 }}] }});"#
+        ),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("shape: the targets were not met within 'tol' (0.0001 m) and 'tol_tension' (0.0001) in 20 iterations; the tension of cable 6 misses by")
+            && e.contains("; cable 6 would need a negative initial force"),
+        "{e}"
+    );
 }

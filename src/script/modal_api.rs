@@ -8,7 +8,7 @@ use super::{doc, Api, Doc, OrRhai, Rr};
 use crate::model::{ElementDef, Model};
 use crate::output;
 use crate::plot::{line_chart, Chart, Series, Style};
-use crate::solve::modal::{self, Method, ModalOptions, Modes};
+use crate::solve::modal::{self, Method, ModalOptions, ModeDirection, ModeKind, Modes};
 use crate::solve::State;
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};
@@ -280,7 +280,7 @@ pub fn register(api: &mut Api) {
         "kind",
         doc(
             "md.kind(i) -> \"global\" | \"cable\" | \"coupled\"",
-            "Classification of mode i by its cable fraction: \"cable\" when at least 90% of the modal kinetic energy is in the internal nodes of stay cables, \"global\" when at most 10%, \"coupled\" in between.",
+            "Classification of mode i by its cable fraction: \"cable\" when at least 97% of the modal kinetic energy is in the internal nodes of stay cables (a stay vibrating on its own), \"global\" when at most 85% (the deck and towers, some 97% of the mass, still carry 15% of the energy: a deck mode whose stays resonate with it), \"coupled\" in between. An OECS model has no internal cable nodes: all its modes are global.",
             example!("print(md.kind(0));"),
         ),
     )
@@ -288,6 +288,52 @@ pub fn register(api: &mut Api) {
         let i = m.mode(&i, "kind").rhai()?;
         Ok(m.modes.kind(i).rhai()?.as_str().to_string())
     });
+
+    api.reg(
+        "direction",
+        doc(
+            "md.direction(i) -> \"longitudinal\" | \"lateral\" | \"vertical\" | \"torsional\"",
+            "The direction mode i moves the structure (deck and towers, not the internal cable nodes) in most: the largest share of their kinetic energy in ux, uy, uz or rx (rotation about the bridge axis x: the deck's torsion). md.direction_shares(i) gives the four shares.",
+            example!("print(md.direction(0));\nprint(md.direction_shares(0));"),
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModesRef, i: Dynamic| -> Rr<String> {
+        let i = m.mode(&i, "direction").rhai()?;
+        Ok(m.modes.direction(i).rhai()?.as_str().to_string())
+    });
+
+    api.reg("direction_shares", Doc::Overload)
+        .register_into_engine(api.engine, |m: &mut ModesRef, i: Dynamic| -> Rr<Array> {
+            let i = m.mode(&i, "direction_shares").rhai()?;
+            Ok(to_array(&m.modes.direction_shares(i).rhai()?))
+        });
+
+    api.reg(
+        "select",
+        doc(
+            "md.select(kind, direction) -> [mode indices]",
+            "The modes of a kind (\"global\", \"cable\", \"coupled\" or \"any\") moving in a direction (\"longitudinal\", \"lateral\", \"vertical\", \"torsional\" or \"any\"), in ascending frequency: md.select(\"global\", \"vertical\")[0] is the first vertical global mode, md.select(\"global\", \"any\") every global mode.",
+            example!("let v = md.select(\"global\", \"vertical\");\nif v.len() > 0 { print(md.freq(v[0])); }"),
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |m: &mut ModesRef, kind: &str, dir: &str| -> Rr<Array> {
+            let kind = match kind {
+                "any" => None,
+                k => Some(ModeKind::parse(k).rhai()?),
+            };
+            let dir = match dir {
+                "any" => None,
+                d => Some(ModeDirection::parse(d).rhai()?),
+            };
+            Ok(m.modes
+                .select(kind, dir)
+                .into_iter()
+                .map(|i| Dynamic::from_int(i as i64))
+                .collect())
+        },
+    );
 
     api.reg(
         "cable_fraction",

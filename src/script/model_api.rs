@@ -696,6 +696,28 @@ pub fn register(api: &mut Api) {
     });
 
     api.reg(
+        "check_keys",
+        doc(
+            "check_keys(options, name, accepted)",
+            "Reject a key of the options map that is not in the array accepted, with the error every built-in function gives (\"name: unknown key 'k'; accepted keys: ...\"): for generators and presets written in Rhai, such as stdlib's bridges.",
+            "let o = #{ span: 100.0 };\ncheck_keys(o, \"my_bridge\", [\"span\", \"stays\"]);",
+        ),
+    )
+    .register_into_engine(api.engine, |o: Map, name: &str, accepted: Array| -> Rr<()> {
+        let keys: Vec<String> = accepted.iter().map(|k| k.to_string()).collect();
+        for k in o.keys() {
+            if !keys.iter().any(|a| a == k.as_str()) {
+                return Err(Error::input(format!(
+                    "{name}: unknown key '{k}'; accepted keys: {}",
+                    keys.join(", ")
+                )))
+                .rhai();
+            }
+        }
+        Ok(())
+    });
+
+    api.reg(
         "weight",
         doc(
             "m.weight() -> N",

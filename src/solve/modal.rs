@@ -20,8 +20,18 @@
 //! (`½ω² x̄ᵀ M x̄`, i.e. of `xᵀ M x`) carried by the DOFs of *internal cable nodes* — nodes
 //! touched only by cable segments (the interior nodes of MECS stays; anchors on the deck or
 //! tower are not included). Since cable mass is lumped, that share is `Σ M_qq x_q²` over
-//! those DOFs. A mode is `cable` when the fraction is at least [`CABLE_KIND`] (0.9),
-//! `global` when it is at most [`GLOBAL_KIND`] (0.1), and `coupled` in between.
+//! those DOFs. A mode is `cable` when the fraction is at least [`CABLE_KIND`] (0.97),
+//! `global` when it is at most [`GLOBAL_KIND`] (0.85), and `coupled` in between. The
+//! stays are a few per cent of a bridge's mass, so a mode in which the deck and towers
+//! still carry 15 % of the energy is a deck mode whose stays resonate with it (the first
+//! vertical mode of a long-span bridge with MECS stays typically carries 50–85 % of its
+//! energy in the stays), and one in which they carry less than 3 % is a stay vibrating on
+//! its own. A model without internal cable nodes (OECS) has only global modes.
+//!
+//! Direction: the kinetic energy of the structure (every DOF but the internal cable
+//! nodes') split by global direction, `x_q (M x)_q` summed over the `ux`, `uy`, `uz` and
+//! `rx` equations; a mode is longitudinal, lateral, vertical or torsional by the largest
+//! share (a deck's torsion is its rotation about the bridge axis x).
 //!
 //! Participation: with `r_d` the rigid-body translation in direction `d` (1 on every `u_d`
 //! equation, 0 on rotations), `Γ_d = xᵀ M r_d` and the effective modal mass ratio is
@@ -41,9 +51,53 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// A mode is "cable" when its cable fraction is at least this.
-pub const CABLE_KIND: f64 = 0.9;
+pub const CABLE_KIND: f64 = 0.97;
 /// A mode is "global" when its cable fraction is at most this.
-pub const GLOBAL_KIND: f64 = 0.1;
+pub const GLOBAL_KIND: f64 = 0.85;
+
+/// The direction a mode moves the structure in most (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModeDirection {
+    /// Along the bridge (x).
+    Longitudinal,
+    /// Across the bridge (y).
+    Lateral,
+    /// Vertical (z).
+    Vertical,
+    /// Rotation about the bridge axis (x).
+    Torsional,
+}
+
+impl ModeDirection {
+    const ALL: [ModeDirection; 4] = [
+        ModeDirection::Longitudinal,
+        ModeDirection::Lateral,
+        ModeDirection::Vertical,
+        ModeDirection::Torsional,
+    ];
+
+    /// "longitudinal", "lateral", "vertical" or "torsional".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModeDirection::Longitudinal => "longitudinal",
+            ModeDirection::Lateral => "lateral",
+            ModeDirection::Vertical => "vertical",
+            ModeDirection::Torsional => "torsional",
+        }
+    }
+
+    /// The direction named `name` (as [`ModeDirection::as_str`] gives it).
+    pub fn parse(name: &str) -> Result<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|d| d.as_str() == name)
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "unknown mode direction '{name}'; accepted: longitudinal, lateral, vertical, torsional"
+                ))
+            })
+    }
+}
 /// Models up to this many equations use the dense path under [`Method::Auto`].
 pub const DENSE_MAX: usize = 400;
 
@@ -116,6 +170,18 @@ impl ModeKind {
         }
     }
 
+    /// The kind named `name` ("global", "cable" or "coupled").
+    pub fn parse(name: &str) -> Result<Self> {
+        [ModeKind::Global, ModeKind::Cable, ModeKind::Coupled]
+            .into_iter()
+            .find(|k| k.as_str() == name)
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "unknown mode kind '{name}'; accepted: global, cable, coupled"
+                ))
+            })
+    }
+
     /// "global", "cable" or "coupled".
     pub fn as_str(self) -> &'static str {
         match self {
@@ -178,6 +244,8 @@ pub struct Modes {
     /// Mass-normalised vectors, column-major `neq × count`.
     x: Vec<f64>,
     cable_fraction: Vec<f64>,
+    /// Share of the structure's kinetic energy in ux, uy, uz and rx of each mode.
+    direction: Vec<[f64; 4]>,
     gamma: Vec<[f64; 3]>,
     dir_mass: [f64; 3],
     /// `M_qq` on the DOFs of internal cable nodes, 0 elsewhere.
@@ -495,6 +563,7 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
         })
         .collect();
     let mut cable_fraction = Vec::with_capacity(m_found);
+    let mut direction = Vec::with_capacity(m_found);
     let mut gamma = Vec::with_capacity(m_found);
     for j in 0..m_found {
         let x = &pairs.x[j * n..(j + 1) * n];
@@ -502,6 +571,14 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
         let ke: f64 = x.iter().zip(mx).map(|(a, b)| a * b).sum();
         let kc: f64 = x.iter().zip(&cable_mass).map(|(a, c)| c * a * a).sum();
         cable_fraction.push((kc / ke).clamp(0.0, 1.0));
+        let mut dirs = [0.0; 4];
+        for (q, &(_, d)) in asm.dofs.eq_dof.iter().enumerate() {
+            if d < 4 && cable_mass[q] == 0.0 {
+                dirs[d] += x[q] * mx[q];
+            }
+        }
+        let structure = (ke - kc).max(f64::MIN_POSITIVE);
+        direction.push(dirs.map(|e| (e / structure).clamp(0.0, 1.0)));
         let mut g = [0.0; 3];
         for (q, &(_, d)) in asm.dofs.eq_dof.iter().enumerate() {
             if d < 3 {
@@ -546,6 +623,7 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
         lambda: pairs.lambda,
         x: pairs.x,
         cable_fraction,
+        direction,
         gamma,
         dir_mass,
         cable_mass,
@@ -669,6 +747,29 @@ impl Modes {
     /// Kind of mode `i`: global, cable or coupled (thresholds [`GLOBAL_KIND`], [`CABLE_KIND`]).
     pub fn kind(&self, i: usize) -> Result<ModeKind> {
         Ok(ModeKind::from_fraction(self.cable_fraction(i)?))
+    }
+
+    /// Shares of mode `i`'s structural kinetic energy in ux, uy, uz and rx (see the module
+    /// docs).
+    pub fn direction_shares(&self, i: usize) -> Result<[f64; 4]> {
+        self.check(i)?;
+        Ok(self.direction[i])
+    }
+
+    /// The direction mode `i` moves the structure in most.
+    pub fn direction(&self, i: usize) -> Result<ModeDirection> {
+        let s = self.direction_shares(i)?;
+        let k = (0..4).fold(0, |b, k| if s[k] > s[b] { k } else { b });
+        Ok(ModeDirection::ALL[k])
+    }
+
+    /// The modes of `kind` (any when `None`) moving in `direction` (any when `None`), in
+    /// ascending frequency.
+    pub fn select(&self, kind: Option<ModeKind>, direction: Option<ModeDirection>) -> Vec<usize> {
+        (0..self.lambda.len())
+            .filter(|&i| kind.is_none_or(|k| self.kind(i).is_ok_and(|x| x == k)))
+            .filter(|&i| direction.is_none_or(|d| self.direction(i).is_ok_and(|x| x == d)))
+            .collect()
     }
 
     /// Participation factor `Γ_d = xᵀ M r_d` of mode `i` in direction `d` (0 x, 1 y, 2 z).

@@ -171,33 +171,73 @@ fn check(model: &Model, opts: &ShapeOptions) -> Result<()> {
 pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport, State)> {
     check(model, opts)?;
     let n = opts.targets.len();
+    // Levenberg–Marquardt: a step that raises the residual is taken back and retried
+    // shorter (more damping); each accepted one eases the damping.
+    let mut mu = 1e-4f64;
+    let mut best: Option<Best> = None;
+    let mut worst = String::new();
     for it in 1..=opts.max_iter {
         let mut state = State::undeformed(model);
         // The solver borrows the model only until the tensions are corrected below.
-        let (rep, j) = {
+        // A statics that fails after a step is a step that went too far: it is taken back.
+        let solved = {
             let mut solver = StaticSolver::new(model)?;
-            let rep = solver.solve(&mut state, &opts.statics)?;
-            (rep, sensitivities(&mut solver, &state, opts))
+            match solver.solve(&mut state, &opts.statics) {
+                Ok(rep) => Some((rep, sensitivities(&mut solver, &state, opts))),
+                Err(Error::NoConvergence(_)) if best.is_some() => None,
+                Err(e) => return Err(e),
+            }
         };
-        // residuals and their scales (the tolerances): converged when each is within one
+        let Some((rep, j)) = solved else {
+            mu = (mu * 4.0).min(1e6);
+            let b = best
+                .as_ref()
+                .expect("a failed statics is retried from the best point");
+            for (k, &s) in opts.stays.iter().enumerate() {
+                model.stays[s].tension = b.p0[k];
+            }
+            step_from(model, opts, b, mu)?;
+            continue;
+        };
+        // residuals in units of their tolerances: converged when each is within one
         let mut r = DVector::<f64>::zeros(n);
-        let mut scale = vec![0.0; n];
         let (mut max_disp, mut max_tension_error) = (0.0f64, 0.0f64);
+        let mut js = j;
         for (i, t) in opts.targets.iter().enumerate() {
-            match *t {
+            let scale = match *t {
                 ShapeTarget::Disp { node, dof, value } => {
                     r[i] = state.u[node][dof] - value;
-                    scale[i] = opts.tol;
                     max_disp = max_disp.max(r[i].abs());
+                    opts.tol
                 }
                 ShapeTarget::Tension { stay, value } => {
                     r[i] = mean_tension(model, &state, stay) - value;
-                    scale[i] = opts.tol_tension * value;
                     max_tension_error = max_tension_error.max(r[i].abs() / value);
+                    opts.tol_tension * value
                 }
+            };
+            r[i] /= scale;
+            for k in 0..n {
+                js[(i, k)] /= scale;
             }
         }
-        if (0..n).all(|i| r[i].abs() <= scale[i]) {
+        let iw = r.iamax();
+        worst = format!(
+            "{} misses by {:.3e} {}",
+            opts.targets[iw].describe(),
+            r[iw].abs()
+                * if matches!(opts.targets[iw], ShapeTarget::Disp { .. }) {
+                    opts.tol
+                } else {
+                    1.0
+                },
+            if matches!(opts.targets[iw], ShapeTarget::Disp { .. }) {
+                "m"
+            } else {
+                "tolerances"
+            }
+        );
+        if r.amax() <= 1.0 {
             let tensions = opts.stays.iter().map(|&s| model.stays[s].tension).collect();
             return Ok((
                 ShapeReport {
@@ -210,14 +250,6 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
                 state,
             ));
         }
-        // Each row in units of its tolerance, so that metres and newtons weigh alike.
-        let mut js = j;
-        for i in 0..n {
-            r[i] /= scale[i];
-            for k in 0..n {
-                js[(i, k)] /= scale[i];
-            }
-        }
         let rows: Vec<f64> = (0..n).map(|i| js.row(i).norm()).collect();
         let biggest = rows.iter().fold(0.0f64, |m, &x| m.max(x));
         if let Some(i) = (0..n).find(|&i| rows[i] <= 1e-9 * biggest) {
@@ -226,36 +258,114 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
                 opts.targets[i].describe()
             )));
         }
-        // Damped (Levenberg–Marquardt) Newton step: (JᵀJ + μ·diag(JᵀJ)) ΔP = −Jᵀ·r. Stays
-        // near a stiff support compete for the same load, so J is ill-conditioned along
-        // their differences; the damping keeps those differences near their current values
-        // while the well-determined directions meet the targets.
-        let rhs = -(js.transpose() * &r);
-        let mut jtj = js.transpose() * &js;
-        let dmax = jtj.diagonal().max();
-        for k in 0..n {
-            jtj[(k, k)] += 1e-4 * jtj[(k, k)].max(1e-12 * dmax);
-        }
-        let dp = jtj.lu().solve(&rhs).ok_or_else(|| {
-            Error::input(
-                "shape: the targets do not respond independently to the cables' initial forces (check that each target has a cable that moves it)",
-            )
-        })?;
-        for (k, &s) in opts.stays.iter().enumerate() {
-            let t = model.stays[s].tension + dp[k];
-            if t <= 0.0 {
-                return Err(Error::input(format!(
-                    "shape: cable {s} would need a negative initial force ({t:.4e} N) to meet {}; give its tension instead (tension: [#{{ cable: {s}, value }}]) or leave it out",
-                    opts.targets[k].describe()
-                )));
+        let norm = r.norm();
+        match &best {
+            Some(b) if norm >= b.norm => {
+                mu = (mu * 4.0).min(1e6);
+                for (k, &s) in opts.stays.iter().enumerate() {
+                    model.stays[s].tension = b.p0[k];
+                }
             }
-            model.stays[s].tension = t;
+            _ => {
+                if best.is_some() {
+                    mu = (mu / 3.0).max(1e-12);
+                }
+                let p0 = opts.stays.iter().map(|&s| model.stays[s].tension).collect();
+                best = Some(Best { p0, r, j: js, norm });
+            }
+        }
+        let b = best.as_ref().expect("set above");
+        step_from(model, opts, b, mu)?;
+    }
+    // a cable that the targets would drive below zero is the likely reason
+    let mut why = String::new();
+    if let Some(b) = &best {
+        let rhs = -(b.j.transpose() * &b.r);
+        if let Some(dp) = (b.j.transpose() * &b.j).lu().solve(&rhs) {
+            let k = (0..dp.len()).fold(0, |w, k| {
+                if b.p0[k] + dp[k] < b.p0[w] + dp[w] {
+                    k
+                } else {
+                    w
+                }
+            });
+            if b.p0[k] + dp[k] <= 0.0 {
+                why = format!(
+                    "; cable {} would need a negative initial force ({:.4e} N): leave it out and keep its force, or give its tension (tension: [#{{ cable: {}, value }}])",
+                    opts.stays[k],
+                    b.p0[k] + dp[k],
+                    opts.stays[k]
+                );
+            }
         }
     }
     Err(Error::NoConvergence(format!(
-        "shape: the targets were not met within 'tol' ({} m) and 'tol_tension' ({}) in {} iterations",
+        "shape: the targets were not met within 'tol' ({} m) and 'tol_tension' ({}) in {} iterations; {worst}{why}",
         opts.tol, opts.tol_tension, opts.max_iter
     )))
+}
+
+/// `∂P/∂P0` of segment `e` of stay `s` at fixed geometry: 1 for a MECS segment, whose law
+/// is `P = P0 + (E·A/L0)(L − L0)`; for a one-element (OECS) stay, whose modulus is Ernst's
+/// at the stress P0/A, `1 + (∂E_eq/∂P0)(A/L0)(L − L0)`, with `E_eq = E/(1 + c/σ³)`,
+/// `c = (γ l_h)² E/12`, so that `∂E_eq/∂σ = 3 E_eq² c / (E σ⁴)`.
+fn force_per_p0(model: &Model, state: &State, s: usize, e: usize) -> f64 {
+    let stay = &model.stays[s];
+    let ElementState::Cable(c) = state.elements[e] else {
+        return 1.0;
+    };
+    if !stay.oecs || c.modulus <= 0.0 {
+        return 1.0;
+    }
+    let [p, q] = model.elements[e].nodes();
+    let sigma = stay.tension / stay.area;
+    // c/σ³ from E/E_eq − 1
+    let c_over = stay.e / c.modulus - 1.0;
+    let de_dsigma = 3.0 * c.modulus * c.modulus * c_over / (stay.e * sigma);
+    let l0 = model.length_between([p, q]);
+    1.0 + de_dsigma / stay.area * stay.area / l0 * c.elongation
+}
+
+/// Set the P0 of `opts.stays` one damped Newton step from `b`: (JᵀJ + μ·diag(JᵀJ)) ΔP =
+/// −Jᵀ·r. Stays near a stiff support compete for the same load, so J is ill-conditioned
+/// along their differences; the damping keeps those differences near their current values
+/// while the well-determined directions meet the targets. A step that would take a cable's
+/// P0 below half or above twice its value is scaled back (the first steps from a rough
+/// estimate overshoot).
+fn step_from(model: &mut Model, opts: &ShapeOptions, b: &Best, mu: f64) -> Result<()> {
+    let n = b.p0.len();
+    let rhs = -(b.j.transpose() * &b.r);
+    let mut jtj = b.j.transpose() * &b.j;
+    let dmax = jtj.diagonal().max();
+    for k in 0..n {
+        jtj[(k, k)] += mu * jtj[(k, k)].max(1e-12 * dmax);
+    }
+    let dp = jtj.lu().solve(&rhs).ok_or_else(|| {
+        Error::input(
+            "shape: the targets do not respond independently to the cables' initial forces (check that each target has a cable that moves it)",
+        )
+    })?;
+    let mut scale_back = 1.0f64;
+    for k in 0..n {
+        if b.p0[k] + dp[k] < 0.5 * b.p0[k] {
+            scale_back = scale_back.min(0.5 * b.p0[k] / -dp[k]);
+        } else if dp[k] > b.p0[k] {
+            scale_back = scale_back.min(b.p0[k] / dp[k]);
+        }
+    }
+    for (k, &s) in opts.stays.iter().enumerate() {
+        model.stays[s].tension = b.p0[k] + scale_back * dp[k];
+    }
+    Ok(())
+}
+
+/// The best point of the iteration so far: its initial forces, scaled residuals and
+/// sensitivities, and the residual's norm.
+struct Best {
+    p0: Vec<f64>,
+    r: DVector<f64>,
+    j: DMatrix<f64>,
+    norm: f64,
 }
 
 /// The sensitivity matrix `J[i][j]` of target i to the P0 of stay j at the converged
@@ -276,10 +386,11 @@ fn sensitivities(solver: &mut StaticSolver, state: &State, opts: &ShapeOptions) 
             let [p, q] = model.elements[e].nodes();
             let d = sub(&state.position(model, q), &state.position(model, p));
             let l = norm(&d);
+            let dp = force_per_p0(model, state, s, e);
             for k in 0..3 {
                 // b = −∂f_int/∂P0, so that K⁻¹ b = ∂u/∂P0.
-                fnode[p][k] += d[k] / l;
-                fnode[q][k] -= d[k] / l;
+                fnode[p][k] += dp * d[k] / l;
+                fnode[q][k] -= dp * d[k] / l;
             }
         }
         solver.asm.gather(state, &mut fnode, &mut b);
@@ -304,8 +415,11 @@ fn sensitivities(solver: &mut StaticSolver, state: &State, opts: &ShapeOptions) 
                         let l = norm(&d);
                         let l0 = model.length_between([p, q]);
                         let stretch: f64 = (0..3).map(|k| d[k] / l * (du(q, k) - du(p, k))).sum();
-                        sum += if stay == s { 1.0 } else { 0.0 }
-                            + c.modulus * model.stays[stay].area / l0 * stretch;
+                        sum += if stay == s {
+                            force_per_p0(model, state, s, e)
+                        } else {
+                            0.0
+                        } + c.modulus * model.stays[stay].area / l0 * stretch;
                     }
                     sum / el.len() as f64
                 }
