@@ -24,7 +24,7 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
-    /// Print the reference of every script function.
+    /// Print the reference of every script function and stdlib module function.
     Doc,
 }
 
@@ -46,6 +46,10 @@ fn main() -> ExitCode {
                     "## {}\n\n{}\n\n```rhai\n{}\n```\n",
                     d.signature, d.doc, d.example
                 );
+            }
+            println!("# Standard library (import \"bridges\" as bridges; ...)\n");
+            for d in stayrail::script::stdlib_doc::stdlib_docs() {
+                println!("## {}\n\n```text\n{}\n```\n", d.signature, d.doc);
             }
             ExitCode::SUCCESS
         }

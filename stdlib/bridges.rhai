@@ -1,7 +1,8 @@
 // Bridge generators. Each returns a map with the model and the ids a script needs.
 //
-// cable_stayed(o): a two-span cable-stayed bridge with one H-shaped pylon and two cable
-// planes (a fishbone model: one deck spine beam, cable anchors tied to it by rigid links).
+// cable_stayed(o) without `spans` (the quickstart's bridge): a two-span cable-stayed bridge
+// with one H-shaped pylon and two cable planes (a fishbone model: one deck spine beam,
+// cable anchors tied to it by rigid links).
 //
 // Options (all optional; SI units):
 //   span      length of each span (m), default 200
@@ -17,6 +18,72 @@
 //            mid: [midspan nodes], supports: [every supported node], longest: cable id }
 // Properties are typical of a steel box-girder railway bridge with concrete pylons; they are
 // illustrative, not those of a real bridge.
+//
+// cable_stayed(#{ spans: [...], ... }): multi-span, multi-tower cable-stayed bridges.
+//
+// A fishbone model: one deck spine beam on the bridge axis (z = 0), the cable anchors tied
+// to it by rigid arms at y = ±plane; towers of beam-columns fixed at their foundation; the
+// deck hung at each tower from a cross-beam by two stiff vertical ties (at y = ±plane, so
+// that they also hold the deck's torsion), which m.shape levels like stays; lateral
+// restraint at every tower and longitudinal restraint at one. Deck nodes fall on every
+// support, anchor and midspan, and elements are at most `element` long.
+//
+// Options (SI units; all but spans optional):
+//   spans         span lengths, west to east (m)
+//   towers        support indices (0 = west end) that carry a tower; default every interior
+//                 support for two or three spans, else required; other interior supports
+//                 are auxiliary piers (vertical, lateral and torsional support)
+//   fixed_tower   index into towers of the tower that holds the deck along the bridge
+//                 (default the middle one)
+//   height        tower height above the deck (m), default 100; base: foundation depth
+//                 below the deck (m), default 40
+//   tower_shape   "H" (two legs at ±plane, cable planes vertical) or "Y" (two legs that
+//                 meet at `merge` above the deck, a single column above with the anchors
+//                 at ±column); default "H"
+//   merge         Y: height of the legs' junction above the deck (m), default 0.35 height;
+//   column        Y: half width between the column's anchor points (m), default 1.5
+//   leg_clear     Y: clearance of the legs outside the cable planes at deck level, default 4
+//   planes        1 (on the axis; Y towers only) or 2 cable planes, default 2
+//   plane         half distance between the cable planes (m), default 12
+//   layout        "fan" (every stay at anchor_high), "semi-harp" (tower anchors spread
+//                 evenly from anchor_low to anchor_high), "harp" (parallel stays, tower
+//                 anchor height proportional to the deck anchor's distance); default
+//                 "semi-harp"
+//   anchor_low, anchor_high   tower anchorage heights above the deck (m), default 0.6 and
+//                 0.96 of height
+//   stays         stays per tower side per plane, default 10
+//   spacing       deck anchor spacing (m), default 14; first: distance of the first deck
+//                 anchor from the tower (m), default 2 spacing
+//   back_spacing, back_first   the same on the side of an end tower that faces the end of
+//                 the bridge (default spacing and first)
+//   segments      cable segments per stay (1 = OECS with Ernst's modulus), default 10
+//   cable         #{ e, rho, area: [shortest, longest] } stay steel: modulus (1.95e11 Pa),
+//                 density with sheath (8900 kg/m³), metallic area growing linearly from
+//                 the stay nearest the tower to the farthest (m², default [0.009, 0.0157])
+//   stabilising   #{ tower, offsets, heights, tension, area, segments }: cables from the
+//                 top of towers[tower] to the deck at each offset (m) from every other
+//                 tower, on the side facing `tower`, anchored at heights above the deck
+//                 (one per offset); initial force (N), area (m²), segments (default 20)
+//   deck          section options of the spine (see section()); default a steel box
+//                 girder, see box_girder(); material: #{ e, nu, rho } of the deck (steel)
+//   tower_section section options of the column (an H tower's legs; up axis along the
+//                 bridge: iy resists longitudinal bending); default hollow_box(10, 14,
+//                 1.5, 1.75); leg_section: a Y tower's legs, cross_section: the cross-beams
+//                 (both default tower_section);
+//                 tower_material: #{ e, nu, rho }, default C50 (3.45e10 Pa, 2600 kg/m³)
+//   tie_height    height of the cross-beam the deck hangs from (m), default 6
+//   element       longest deck element (m), default spacing / 2; tower_element: longest
+//                 tower element (m), default 4
+//
+// Returns #{ model, deck: [spine nodes, west to east], x: [their x], supports: [support
+// x], towers: [#{ x, top, column: [nodes, bottom to top], legs: [[..], [..]] }], tops,
+// stays, anchors (the deck arm node of each stay), tower_anchors, stay_tower (the tower
+// index of each stay), stabilisers, stabiliser_anchors, ties, tie_nodes (the deck arm
+// node of each tie), mid: [midspan spine node of each span], shape: #{ nodes, cables }
+// for m.shape (every stay levels its deck anchor and each tie the deck at its tower; a
+// stay anchored over a pier, where the deck cannot move, and the stabilising cables keep
+// their initial force; add hold targets with cables of your own to hold tower tops),
+// longest, shortest (stay ids) }.
 fn cable_stayed(o) {
     if "spans" in o { return cable_stayed_spans(o); }
     check_keys(o, "bridges::cable_stayed", ["span", "stays", "segments", "plane", "tower", "spans"]);
@@ -107,73 +174,8 @@ fn cable_stayed(o) {
        longest: stays[nstay - 1], dx: dx }
 }
 
-// ---------------------------------------------------------------------------------------
-// Multi-span, multi-tower cable-stayed bridges: cable_stayed(#{ spans: [...], ... }).
-//
-// A fishbone model: one deck spine beam on the bridge axis (z = 0), the cable anchors tied
-// to it by rigid arms at y = ±plane; towers of beam-columns fixed at their foundation; the
-// deck hung at each tower from a cross-beam by two stiff vertical ties (at y = ±plane, so
-// that they also hold the deck's torsion), which m.shape levels like stays; lateral
-// restraint at every tower and longitudinal restraint at one. Deck nodes fall on every
-// support, anchor and midspan, and elements are at most `element` long.
-//
-// Options (SI units; all but spans optional):
-//   spans         span lengths, west to east (m)
-//   towers        support indices (0 = west end) that carry a tower; default every interior
-//                 support for two or three spans, else required; other interior supports
-//                 are auxiliary piers (vertical, lateral and torsional support)
-//   fixed_tower   index into towers of the tower that holds the deck along the bridge
-//                 (default the middle one)
-//   height        tower height above the deck (m), default 100; base: foundation depth
-//                 below the deck (m), default 40
-//   tower_shape   "H" (two legs at ±plane, cable planes vertical) or "Y" (two legs that
-//                 meet at `merge` above the deck, a single column above with the anchors
-//                 at ±column); default "H"
-//   merge         Y: height of the legs' junction above the deck (m), default 0.35 height;
-//   column        Y: half width between the column's anchor points (m), default 1.5
-//   leg_clear     Y: clearance of the legs outside the cable planes at deck level, default 4
-//   planes        1 (on the axis; Y towers only) or 2 cable planes, default 2
-//   plane         half distance between the cable planes (m), default 12
-//   layout        "fan" (every stay at anchor_high), "semi-harp" (tower anchors spread
-//                 evenly from anchor_low to anchor_high), "harp" (parallel stays, tower
-//                 anchor height proportional to the deck anchor's distance); default
-//                 "semi-harp"
-//   anchor_low, anchor_high   tower anchorage heights above the deck (m), default 0.6 and
-//                 0.96 of height
-//   stays         stays per tower side per plane, default 10
-//   spacing       deck anchor spacing (m), default 14; first: distance of the first deck
-//                 anchor from the tower (m), default 2 spacing
-//   back_spacing, back_first   the same on the side of an end tower that faces the end of
-//                 the bridge (default spacing and first)
-//   segments      cable segments per stay (1 = OECS with Ernst's modulus), default 10
-//   cable         #{ e, rho, area: [shortest, longest] } stay steel: modulus (1.95e11 Pa),
-//                 density with sheath (8900 kg/m³), metallic area growing linearly from
-//                 the stay nearest the tower to the farthest (m², default [0.009, 0.0157])
-//   stabilising   #{ tower, offsets, heights, tension, area, segments }: cables from the
-//                 top of towers[tower] to the deck at each offset (m) from every other
-//                 tower, on the side facing `tower`, anchored at heights above the deck
-//                 (one per offset); initial force (N), area (m²), segments (default 20)
-//   deck          section options of the spine (see section()); default a steel box
-//                 girder, see box_girder(); material: #{ e, nu, rho } of the deck (steel)
-//   tower_section section options of the column (an H tower's legs; up axis along the
-//                 bridge: iy resists longitudinal bending); default hollow_box(10, 14,
-//                 1.5, 1.75); leg_section: a Y tower's legs, cross_section: the cross-beams
-//                 (both default tower_section);
-//                 tower_material: #{ e, nu, rho }, default C50 (3.45e10 Pa, 2600 kg/m³)
-//   tie_height    height of the cross-beam the deck hangs from (m), default 6
-//   element       longest deck element (m), default spacing / 2; tower_element: longest
-//                 tower element (m), default 4
-//
-// Returns #{ model, deck: [spine nodes, west to east], x: [their x], supports: [support
-// x], towers: [#{ x, top, column: [nodes, bottom to top], legs: [[..], [..]] }], tops,
-// stays, anchors (the deck arm node of each stay), tower_anchors, stay_tower (the tower
-// index of each stay), stabilisers, stabiliser_anchors, ties, tie_nodes (the deck arm
-// node of each tie), mid: [midspan spine node of each span], shape: #{ nodes, cables }
-// for m.shape (every stay levels its deck anchor and each tie the deck at its tower; a
-// stay anchored over a pier, where the deck cannot move, and the stabilising cables keep
-// their initial force; add hold targets with cables of your own to hold tower tops),
-// longest, shortest (stay ids) }.
-fn cable_stayed_spans(o) {
+// The multi-span builder of cable_stayed(#{ spans, ... }); its options are listed there.
+private fn cable_stayed_spans(o) {
     check_keys(o, "bridges::cable_stayed", ["spans", "towers", "fixed_tower", "height",
         "base", "tower_shape", "merge", "column", "leg_clear", "planes", "plane", "layout",
         "anchor_low", "anchor_high", "stays", "spacing", "first", "back_spacing",

@@ -119,6 +119,9 @@ fn doc_prints_every_function_with_its_example() {
     let doc = text(&out.stdout);
     assert!(doc.contains("## kmh(v) -> m/s\n\nConvert a speed in km/h to m/s"));
     assert!(doc.contains("```rhai\nlet v = kmh(120);"));
+    // and the stdlib's functions with their options
+    assert!(doc.contains("## bridges::drcb(o)\n\n```text\ndrcb(#{ cables, track, approach, element }): the Dongting Lake"), "{doc}");
+    assert!(doc.contains("## vehicles::c80()"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -28,3 +28,40 @@ fn every_documented_example_runs() {
         failures.join("\n")
     );
 }
+
+/// Requirement: every option a stdlib function accepts (the keys of its `check_keys`
+/// calls) is named in that function's documentation, which `stayrail doc` prints.
+#[test]
+fn every_stdlib_option_is_documented() {
+    let docs = stayrail::script::stdlib_doc::stdlib_docs();
+    let dir = stayrail::script::stdlib_dir();
+    let mut missing = Vec::new();
+    let mut checked = 0;
+    for module in ["bridges", "vehicles"] {
+        let src = std::fs::read_to_string(dir.join(format!("{module}.rhai"))).unwrap();
+        for call in src.split("check_keys(").skip(1) {
+            let ctx = call.split('"').nth(1).unwrap();
+            let name = ctx.split(':').take(3).collect::<Vec<_>>().join(":");
+            let keys: Vec<&str> = call[call.find('[').unwrap() + 1..call.find(']').unwrap()]
+                .split(',')
+                .map(|k| k.trim().trim_matches('"'))
+                .collect();
+            let doc = docs
+                .iter()
+                .find(|d| d.signature.starts_with(&format!("{name}(")))
+                .unwrap_or_else(|| panic!("no documentation for {name}"));
+            for k in keys {
+                checked += 1;
+                if !doc
+                    .doc
+                    .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .any(|w| w == k)
+                {
+                    missing.push(format!("{name}: {k}"));
+                }
+            }
+        }
+    }
+    assert!(checked > 30, "{checked} keys checked");
+    assert!(missing.is_empty(), "undocumented options: {missing:?}");
+}

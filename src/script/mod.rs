@@ -12,6 +12,7 @@ pub mod passage_api;
 pub mod plot_api;
 pub mod railway;
 pub mod run;
+pub mod stdlib_doc;
 pub mod track_api;
 pub mod transient_api;
 
