@@ -18,7 +18,7 @@ mod common;
 use serde_json::json;
 use stayrail::model::element::{beam::Beam, cable::CableSegment};
 use stayrail::model::{ElementDef, Model};
-use stayrail::results::{RecordSpec, Recorder};
+use stayrail::results::{RecordSpec, Recorder, Reference};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{Damping, Newmark, TransientOptions};
 use stayrail::solve::statics::{external_load, model_size, StaticSolver, StaticsOptions};
@@ -165,8 +165,9 @@ fn main() {
             nodes: (1..=5).map(|k| b.deck[k * nd / 6]).collect(),
             cables: vec![0, 16],
             file: out.join(format!("bridge-{level}.csv")),
+            reference: Reference::Start,
         };
-        let mut rec = Recorder::new(&b.model, &spec).unwrap();
+        let mut rec = Recorder::new(&b.model, &spec, &st).unwrap();
         let t = Instant::now();
         for _ in 0..steps {
             nm.step(&mut ts).unwrap();

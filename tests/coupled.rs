@@ -49,9 +49,11 @@ fn err(src: &str) -> String {
         .to_string()
 }
 
-/// Requirement: a train standing still on the bridge gives the same deck deflections as
-/// the bridge under the static wheel loads (the vehicles' own statics, applied as nodal
-/// loads on the rail nodes under the axles), to 1e-3 of the largest train deflection.
+/// Requirement: a train standing still on the bridge gives the same deck deflections (from
+/// the dead-load state, as passages report them; `reference: "as built"` adds the
+/// dead-load deflection) as the bridge under the static wheel loads (the vehicles' own
+/// statics, applied as nodal loads on the rail nodes under the axles), to 1e-3 of the
+/// largest train deflection.
 #[test]
 fn standing_train_deflects_the_deck_as_its_static_wheel_loads() {
     let r = eval(
@@ -67,6 +69,8 @@ fn standing_train_deflects_the_deck_as_its_static_wheel_loads() {
         let before = [];
         for n in b.d { before.push(b.m.disp(n)[2]); }
         let p = b.m.passage(tr, #{ track: b.t, speed: 0.0, start: front, duration: 0.02, record: #{ nodes: b.d } });
+        let built = b.m.passage(tr, #{ track: b.t, speed: 0.0, start: front, duration: 0.02,
+                                       record: #{ nodes: b.d, reference: "as built" } });
         let ref = bridge();
         let loads = tr.static_wheel_loads();
         for (a, i) in axles {
@@ -84,21 +88,29 @@ fn standing_train_deflects_the_deck_as_its_static_wheel_loads() {
             }
         }
         ref.m.statics();
-        let worst = 0.0; let peak = 0.0;
+        let worst = 0.0; let peak = 0.0; let offset = 0.0;
         for (n, i) in b.d {
+            // deflections are reported from the dead-load state, unless asked otherwise
             let u = p.disp(n, "uz");
-            let w_pass = u[u.len() - 1] - before[i];
+            let w_pass = u[u.len() - 1];
             let w_ref = ref.m.disp(n)[2] - before[i];
             worst = max(worst, (w_pass - w_ref).abs());
             peak = max(peak, w_ref.abs());
+            let ub = built.disp(n, "uz");
+            offset = max(offset, (ub[ub.len() - 1] - before[i] - w_pass).abs());
         }
-        #{ worst: worst, peak: peak, balance: p.stats().force_balance }
+        #{ worst: worst, peak: peak, offset: offset, balance: p.stats().force_balance }
         "#,
     );
     let (worst, peak) = (num(&r, "worst"), num(&r, "peak"));
     eprintln!("standing train: peak deflection {peak:.4e} m, largest difference {worst:.3e} m");
     assert!(peak > 1e-4, "the train should deflect the deck: {peak}");
     assert!(worst <= 1e-3 * peak, "{worst} vs {peak}");
+    assert!(
+        num(&r, "offset") <= 1e-12,
+        "as built = dead load + {}",
+        num(&r, "offset")
+    );
 }
 
 /// Requirement: a vehicle on a bridge made very stiff reproduces the rigid-track run: the

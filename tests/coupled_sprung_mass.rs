@@ -169,7 +169,8 @@ fn run_passage(dt: f64, self_weight: bool) -> Run {
         if SW { m.gravity(G); m.statics(); }
         let tr = train([vehicle(VEH)]);
         let mid = n[NEL / 2];
-        let p = m.passage(tr, #{ rails: [n, n], speed: V, dt: DT, record: #{ nodes: [mid] },
+        let p = m.passage(tr, #{ rails: [n, n], speed: V, dt: DT,
+                                record: #{ nodes: [mid], reference: "as built" },
                                 file: "sprung.csv" });
         #{ t: p.time(), uz: p.disp(mid, "uz"), az: p.history("az", 0), ay: p.history("ay", 0),
            stats: p.stats() }

@@ -7,7 +7,7 @@ use stayrail::model::element::cable::CableSegment;
 use stayrail::model::element::vec3::{mat_mul, M3};
 use stayrail::model::element::{beam, ElementState};
 use stayrail::model::{ElementDef, Material, Model, Section};
-use stayrail::results::RecordSpec;
+use stayrail::results::{RecordSpec, Reference};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{
     Damping, DampingRegion, Initial, Newmark, NodeValue, TimeLoad, TransientOptions,
@@ -277,6 +277,7 @@ fn fryba_moving_force_on_simply_supported_beam() {
             nodes: vec![mid],
             cables: vec![],
             file: file.clone(),
+            reference: Reference::AsBuilt,
         };
         let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
         let time = h.time().unwrap();
@@ -717,6 +718,7 @@ fn history_reads_back_records_and_envelopes() {
         nodes: vec![mid],
         cables: vec![1],
         file: file.clone(),
+        reference: Reference::AsBuilt,
     };
     let h = transient(&md, &st, &opts, &rec).unwrap();
     assert!(file.exists() && !dir.join(".run.csv.partial").exists());
@@ -895,6 +897,7 @@ fn a_run_that_stops_keeps_its_converged_records() {
         nodes: vec![1],
         cables: vec![],
         file: file.clone(),
+        reference: Reference::AsBuilt,
     };
     let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
     let stop = h.stopped().expect("the run stops at the load step");

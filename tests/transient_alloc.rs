@@ -4,7 +4,7 @@
 
 use stayrail::model::cable::StaySpec;
 use stayrail::model::{Material, Model, Section};
-use stayrail::results::{RecordSpec, Recorder};
+use stayrail::results::{RecordSpec, Recorder, Reference};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{Damping, Newmark, NewtonMode, TransientOptions};
 use stayrail::solve::State;
@@ -127,8 +127,9 @@ fn time_loop_does_not_allocate() {
             nodes: vec![deck[6], m.rigid[0].1],
             cables: vec![0, 1],
             file: file.clone(),
+            reference: Reference::Start,
         };
-        let mut rec = Recorder::new(&m, &spec).unwrap();
+        let mut rec = Recorder::new(&m, &spec, &st).unwrap();
         nm.step(&mut ts).unwrap();
         rec.record(&nm.asm, &ts).unwrap();
         let before = ALLOCS.load(Ordering::SeqCst);

@@ -756,7 +756,7 @@ pub fn passage(
     let (mut nm, mut ts) = Newmark::with_load(model, &state, &tropts, Some(&extra))?;
     let steps = tropts.steps();
     let every = opts.record_every.max(1);
-    let mut rec = Recorder::new(model, record)?;
+    let mut rec = Recorder::new(model, record, start)?;
     let mut trec = TrainRecorder::new(
         &coupling.train,
         steps / every + 1,

@@ -22,7 +22,7 @@ pub fn transient(
     let wall = Instant::now();
     let (mut nm, mut ts) = Newmark::new(model, start, opts)?;
     let steps = opts.steps();
-    let mut rec = Recorder::new(model, record)?;
+    let mut rec = Recorder::new(model, record, start)?;
     let mut progress = Progress::new(opts.progress, steps, opts.dt);
     progress.stage(&format!(
         "transient: {steps} steps of {} s, {} equations",

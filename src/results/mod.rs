@@ -18,6 +18,7 @@ use crate::solve::assembly::Assembler;
 use crate::solve::dofs::{NodeDofs, NONE};
 pub use crate::solve::newmark::RunStats;
 use crate::solve::newmark::TransientState;
+use crate::solve::State;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::io::{BufRead, BufReader, BufWriter, IsTerminal, Write};
@@ -82,6 +83,19 @@ pub struct RecordSpec {
     pub cables: Vec<usize>,
     /// The CSV file the records stream into.
     pub file: PathBuf,
+    /// What displacements are measured from.
+    pub reference: Reference,
+}
+
+/// The state recorded displacements (and their envelopes) are measured from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Reference {
+    /// The state the run starts from, usually the dead-load state: what a train or a load
+    /// adds, not the dead-load sag (a long stay's midpoint hangs metres below its chord).
+    #[default]
+    Start,
+    /// The geometry as built (the nodes' coordinates).
+    AsBuilt,
 }
 
 /// Minimum and maximum of every node's six displacements over the run (rotations as
@@ -144,11 +158,16 @@ pub struct Recorder {
     /// tension-only (its committed elastic force is then negative while it hangs slack).
     segments: Vec<(usize, bool)>,
     envelope: Envelope,
+    /// Displacement and rotation vector of each node at the reference state (zero for the
+    /// geometry as built). Rotations are subtracted as rotation vectors, exact to the
+    /// order of the product of the two rotations (dead-load rotations are milliradians).
+    offset: Vec<[f64; 6]>,
 }
 
 impl Recorder {
-    /// Check the request, open the temporary file and write the header.
-    pub fn new(model: &Model, spec: &RecordSpec) -> Result<Self> {
+    /// Check the request, open the temporary file and write the header; displacements are
+    /// measured from `start` or the geometry as built, as `spec.reference` says.
+    pub fn new(model: &Model, spec: &RecordSpec, start: &State) -> Result<Self> {
         for &n in &spec.nodes {
             model.check_node("record: nodes", n)?;
         }
@@ -186,6 +205,16 @@ impl Recorder {
         }
         writeln!(out, "{header}").map_err(io)?;
         let n = model.nodes.len();
+        let offset = (0..n)
+            .map(|k| match spec.reference {
+                Reference::AsBuilt => [0.0; 6],
+                Reference::Start if k < start.u.len() => {
+                    let (u, r) = (start.u[k], start.rotation_vector(k));
+                    [u[0], u[1], u[2], r[0], r[1], r[2]]
+                }
+                Reference::Start => [0.0; 6],
+            })
+            .collect();
         Ok(Recorder {
             out,
             file: spec.file.clone(),
@@ -197,6 +226,7 @@ impl Recorder {
                 min: vec![[f64::INFINITY; 6]; n],
                 max: vec![[f64::NEG_INFINITY; 6]; n],
             },
+            offset,
         })
     }
 
@@ -214,7 +244,7 @@ impl Recorder {
             let rv = st.rotation_vector(n);
             let (lo, hi) = (&mut self.envelope.min[n], &mut self.envelope.max[n]);
             for d in 0..6 {
-                let x = if d < 3 { st.u[n][d] } else { rv[d - 3] };
+                let x = if d < 3 { st.u[n][d] } else { rv[d - 3] } - self.offset[n][d];
                 lo[d] = lo[d].min(x);
                 hi[d] = hi[d].max(x);
             }
@@ -222,7 +252,11 @@ impl Recorder {
         let res = (|| -> std::io::Result<()> {
             write!(self.out, "{}", ts.time)?;
             for &n in &self.nodes {
-                for q in node_motion(asm, ts, n) {
+                let [mut u, v, a] = node_motion(asm, ts, n);
+                for (x, o) in u.iter_mut().zip(&self.offset[n]) {
+                    *x -= o;
+                }
+                for q in [u, v, a] {
                     for x in q {
                         write!(self.out, ",{x}")?;
                     }
