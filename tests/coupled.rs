@@ -363,3 +363,95 @@ fn a_passage_that_stops_returns_what_it_computed() {
         "a passage that went the whole way has no stop"
     );
 }
+
+/// Requirement: code_check reports the deck's largest vertical and lateral acceleration
+/// (the largest |a| of the recorded series, recomputed here) against EN 1990 A2's 3.5 m/s²
+/// and the paper's 1.4 m/s², and span over deflection against L/800 at 180 km/h (L/600 at
+/// or below 120 km/h), with the impact factor when the static deflection is given; wrong
+/// options are named.
+#[test]
+fn code_check_holds_the_deck_to_the_code_limits() {
+    let r = eval(
+        r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           let irr = irregularity(#{ spectrum: "fra5", seed: 2, length: 200.0 });
+           let deck = [b.d[10], b.d[15], b.d[20]];
+           let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, irregularity: irr, record: #{ nodes: deck } });
+           let c = code_check(p, #{ deck: deck, spans: [#{ node: b.d[15], length: 60.0, static_deflection: 1e-4 }], speed: 50.0 });
+           let slow = code_check(p, #{ spans: [#{ node: b.d[15], length: 60.0 }], speed: kmh(120) });
+           let az = 0.0; let ay = 0.0;
+           for n in deck {
+               for a in p.acc(n, "uz") { az = max(az, a.abs()); }
+               for a in p.acc(n, "uy") { ay = max(ay, a.abs()); }
+           }
+           let w = 0.0; for u in p.disp(b.d[15], "uz") { w = max(w, u.abs()); }
+           #{ c: c, slow: slow, az: az, ay: ay, w: w }"#,
+    );
+    let lines = r["c"].clone().into_array().unwrap();
+    let line = |k: usize, what: &str| -> f64 {
+        let m = lines[k].clone().cast::<Map>();
+        assert!(
+            m["check"].clone().into_string().unwrap().starts_with(what),
+            "{m:?}"
+        );
+        m["value"].as_float().unwrap()
+    };
+    let limit = |k: usize| lines[k].clone().cast::<Map>()["limit"].clone();
+    assert_eq!(lines.len(), 4);
+    assert_eq!(line(0, "deck vertical acceleration"), num(&r, "az"));
+    assert_eq!(limit(0).as_float().unwrap(), 3.5);
+    assert_eq!(line(1, "deck lateral acceleration"), num(&r, "ay"));
+    assert_eq!(limit(1).as_float().unwrap(), 1.4);
+    let w = num(&r, "w");
+    assert!(w > 0.0);
+    assert!((line(2, "span 60 m") - 60.0 / w).abs() < 1e-9 * 60.0 / w);
+    assert_eq!(limit(2).as_float().unwrap(), 800.0);
+    assert!((line(3, "span 60 m") - (w / 1e-4 - 1.0)).abs() < 1e-9);
+    assert!(limit(3).is_unit(), "the impact factor has no limit");
+    let slow = r["slow"].clone().into_array().unwrap();
+    assert_eq!(
+        slow[0].clone().cast::<Map>()["limit"].as_float().unwrap(),
+        600.0
+    );
+    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, duration: 0.01, record: #{ nodes: [b.d[15]] } });
+           code_check(p, #{ spans: [#{ node: b.d[15], length: 60.0 }] });"#);
+    assert!(
+        e.contains("code_check: missing required key 'speed'") || e.contains("'speed'"),
+        "{e}"
+    );
+    let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);
+           let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, duration: 0.01, record: #{ nodes: [b.d[15]] } });
+           code_check(p, #{ deck: [b.d[15]], track: "slab" });"#);
+    assert!(
+        e.contains("code_check: 'track' must be \"ballasted\" or \"direct\", got \"slab\""),
+        "{e}"
+    );
+}
+
+/// Requirement: cable_resonance gives each stay's taut-string frequency (1/2L)·√(T/m) from
+/// its tension at the dead-load state (computed here from m.tension) and names the
+/// resonance an excitation at speed / vehicle length comes near: at twice the stay's
+/// frequency, "2 f1".
+#[test]
+fn cable_resonance_finds_the_stay_at_half_the_axle_frequency() {
+    let r = eval(
+        r#"let m = model();
+           m.gravity(9.81);
+           let a = m.node(0.0, 0.0, 0.0); let b = m.node(100.0, 0.0, 40.0);
+           m.fix(a, "all"); m.fix(b, "all");
+           let c = m.cable(a, b, #{ e: 1.95e11, area: 0.01, rho: 8000.0, tension: 3.0e6, segments: 10 });
+           m.statics();
+           let t = 0.0; for x in m.tension(c) { t += x; } t /= m.tension(c).len();
+           let l = (100.0 ** 2 + 40.0 ** 2).sqrt();
+           let f1 = (t / (8000.0 * 0.01)).sqrt() / (2.0 * l);
+           let tr = train([lib::c80(), lib::c80()]);
+           let len = lib::c80().params().length;
+           let at = cable_resonance(m, tr, 2.0 * f1 * len)[0];
+           let off = cable_resonance(m, tr, 1.5 * f1 * len)[0];
+           #{ f1: f1, got: at.f1, ratio: at.ratio, near: at.near, off: off.near }"#,
+    );
+    assert!((num(&r, "got") / num(&r, "f1") - 1.0).abs() < 1e-12);
+    assert!((num(&r, "ratio") - 2.0).abs() < 1e-9);
+    assert_eq!(r["near"].clone().into_string().unwrap(), "2 f1");
+    assert!(r["off"].is_unit(), "1.5 f1 is near no resonance");
+}

@@ -7,6 +7,7 @@ use super::railway::{contact_models, history, irregularity_opt, peak_of, sperlin
 use super::track_api::TrackRef;
 use super::transient_api::{damping, integrator, record_spec, HistoryRef};
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
+use crate::analysis::checks::{cable_resonance, deck_checks, SpanCheck};
 use crate::analysis::passage::{passage, Passage, PassageOptions, Rails};
 use crate::results::{dof_index, Quantity};
 use crate::solve::newmark::TransientOptions;
@@ -325,4 +326,152 @@ pub fn register(api: &mut Api) {
     .register_into_engine(api.engine, |p: &mut PassageRef| {
         super::railway::warnings_array(&p.0.train)
     });
+
+    api.reg(
+        "code_check",
+        doc(
+            "code_check(p, #{ deck, spans, speed, track }) -> [#{ check, value, limit, pass, source }]",
+            "Design checks of a passage (or a transient history) against the limits a railway bridge is designed to, each with its source: the largest vertical and lateral acceleration over the deck nodes `deck` (recorded), against EN 1990 A2.4.4.2.1's 3.5 m/s² (track: \"ballasted\", the default; 5 m/s² for \"direct\" fastening) and the paper's 1.4 m/s² (after CMR 2005); for each of `spans`: [#{ node, length, static_deflection }], the span over the largest deflection at node against the least L/δ at `speed` (m/s: L/600 up to 120 km/h, L/800 to 200, L/1000 above; NBN EN 1990 ANB Table A2.10), and, with the static deflection under the train (m), the impact factor (no limit: for the record). limit is () where there is none.",
+            example!("for c in code_check(p, #{ deck: [n[5]], spans: [#{ node: n[5], length: 20.0 }], speed: 30.0 }) {\n    print(`${c.check}: ${c.value} (limit ${c.limit}, ${if c.pass { \"pass\" } else { \"FAIL\" }})`);\n}"),
+        ),
+    )
+    .register_into_engine(api.engine, |p: &mut PassageRef, o: Map| -> Rr<Array> {
+        checks(&p.0.bridge, &o).rhai()
+    });
+    api.reg("code_check", super::Doc::Overload)
+        .register_into_engine(api.engine, |h: &mut HistoryRef, o: Map| -> Rr<Array> {
+            checks(&h.0, &o).rhai()
+        });
+
+    api.reg(
+        "cable_resonance",
+        doc(
+            "cable_resonance(m, tr, speed) -> [#{ cable, length, tension, f1, excitation, ratio, near }]",
+            "Each stay of m at its current state (the dead-load state after statics or m.shape) against the periodic loading of train tr at speed (m/s): the excitation frequency is speed over the train's repeating vehicle length (the most common one; C80 wagons of 13 m at 120 km/h give 2.56 Hz), the stay's first frequency the taut string's (1/2L)·√(T/m) from its mean tension, chord and mass per metre, and near names the resonance within 10 %: \"f1\", \"2 f1\" (anchors moving at twice the stay's frequency: parametric resonance, the paper's case for stays C11–C14) or \"3 f1\", else (). Sorted by stay. cable_resonance(m, tr, speed, #{ spacing, tol }) sets the repeating length (m) and the tolerance.",
+            example!("for c in cable_resonance(m, tr, kmh(120)) { if c.near != () { print(c); } }"),
+        ),
+    )
+    .register_into_engine(
+        api.engine,
+        |m: &mut ModelRef, tr: Train, speed: f64| -> Rr<Array> {
+            resonance(m, &tr, speed, &Map::new()).rhai()
+        },
+    );
+    api.reg("cable_resonance", super::Doc::Overload)
+        .register_into_engine(
+            api.engine,
+            |m: &mut ModelRef, tr: Train, speed: f64, o: Map| -> Rr<Array> {
+                resonance(m, &tr, speed, &o).rhai()
+            },
+        );
+}
+
+/// `code_check` on a bridge history.
+fn checks(h: &crate::results::History, o: &Map) -> Result<Array> {
+    let o = Opts::new(o, "code_check", &["deck", "spans", "speed", "track"])?;
+    let deck = o.indices_opt("deck")?.unwrap_or_default();
+    let mut spans = Vec::new();
+    if let Some(v) = o.get("spans") {
+        let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
+            Error::input(
+                "code_check: 'spans' must be an array of #{ node, length, static_deflection }",
+            )
+        })?;
+        for (i, s) in arr.into_iter().enumerate() {
+            let ctx = format!("code_check: spans[{i}]");
+            let m = s.try_cast::<Map>().ok_or_else(|| {
+                Error::input(format!(
+                    "{ctx} must be a map #{{ node, length, static_deflection }}"
+                ))
+            })?;
+            let so = Opts::new(&m, &ctx, &["node", "length", "static_deflection"])?;
+            spans.push(SpanCheck {
+                node: index(so.req("node")?, &format!("{ctx}: 'node'"))?,
+                length: so.req_num("length")?,
+                static_deflection: match so.get("static_deflection") {
+                    Some(_) => Some(so.req_num("static_deflection")?),
+                    None => None,
+                },
+            });
+        }
+    }
+    let speed = if spans.is_empty() {
+        o.num_or("speed", 0.0)?
+    } else {
+        o.req_num("speed")?
+    };
+    let ballasted = match o.str_opt("track")?.as_deref() {
+        None | Some("ballasted") => true,
+        Some("direct") => false,
+        Some(other) => {
+            return Err(Error::input(format!(
+                "code_check: 'track' must be \"ballasted\" or \"direct\", got \"{other}\""
+            )))
+        }
+    };
+    Ok(deck_checks(h, &deck, &spans, speed, ballasted)?
+        .into_iter()
+        .map(|c| {
+            let mut m = Map::new();
+            m.insert("check".into(), c.check.into());
+            m.insert("value".into(), c.value.into());
+            m.insert(
+                "limit".into(),
+                c.limit.map_or(Dynamic::UNIT, Dynamic::from_float),
+            );
+            m.insert("pass".into(), c.pass.into());
+            m.insert("source".into(), c.source.into());
+            Dynamic::from_map(m)
+        })
+        .collect())
+}
+
+/// `cable_resonance` of the model's stays under train `tr` at `speed`.
+fn resonance(m: &ModelRef, tr: &Train, speed: f64, o: &Map) -> Result<Array> {
+    let o = Opts::new(o, "cable_resonance", &["spacing", "tol"])?;
+    if !(speed > 0.0 && speed.is_finite()) {
+        return Err(Error::input(format!(
+            "cable_resonance: speed must be > 0 m/s, got {speed}"
+        )));
+    }
+    let spacing = match o.get("spacing") {
+        Some(_) => o.req_pos("spacing")?,
+        None => repeating_length(tr),
+    };
+    let tol = o.num_or("tol", 0.1)?;
+    let s = m.read();
+    let Session { model, state } = &*s;
+    let mut state = state.clone();
+    state.extend_to(model);
+    let excitation = speed / spacing;
+    Ok(cable_resonance(model, &state, excitation, tol)
+        .into_iter()
+        .map(|c| {
+            let mut r = Map::new();
+            r.insert("cable".into(), (c.stay as i64).into());
+            r.insert("length".into(), c.length.into());
+            r.insert("tension".into(), c.tension.into());
+            r.insert("f1".into(), c.f1.into());
+            r.insert("excitation".into(), excitation.into());
+            r.insert("ratio".into(), c.ratio.into());
+            r.insert("near".into(), c.near.map_or(Dynamic::UNIT, |n| n.into()));
+            Dynamic::from_map(r)
+        })
+        .collect())
+}
+
+/// The length of the train's most common vehicle (the period of its loading).
+fn repeating_length(tr: &Train) -> f64 {
+    let mut best = (0, tr.vehicles[0].length);
+    for v in &tr.vehicles {
+        let n = tr
+            .vehicles
+            .iter()
+            .filter(|w| (w.length - v.length).abs() < 1e-9)
+            .count();
+        if n > best.0 {
+            best = (n, v.length);
+        }
+    }
+    best.1
 }
