@@ -92,18 +92,23 @@ fn a_good_script_writes_its_plot_into_the_out_folder() {
     let dir = scratch("good");
     std::fs::write(
         dir.join("good.rhai"),
-        r#"let v = [];
+        r##"let v = [];
 for k in [0, 60, 120, 180] { v.push(kmh(k)); }
 print(`v = ${v[2]}`);
 plot(#{ file: "plots/speed.png", title: "Speed", x_label: "km/h", y_label: "m/s",
         series: [#{ name: "v", x: [0, 60, 120, 180], y: v }] });
-"#,
+save_text("report.md", "# Speeds\n\n| km/h | m/s |\n|---|---|\n| 120 | " + v[2] + " |\n");
+"##,
     )
     .unwrap();
     let out = stayrail(&dir, &["run", "good.rhai", "--out", "results"], "");
     assert_eq!(text(&out.stderr), "");
     assert!(out.status.success());
     assert_eq!(text(&out.stdout), "v = 33.333333333333336\n");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("results/report.md")).unwrap(),
+        "# Speeds\n\n| km/h | m/s |\n|---|---|\n| 120 | 33.333333333333336 |\n"
+    );
     let png = std::fs::read(dir.join("results/plots/speed.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // Default size 1200 x 800, from the IHDR chunk.

@@ -1,4 +1,4 @@
-//! Script names for plots and units: `plot(#{ ... })` and `kmh(v)`.
+//! Script names for plots, text files and units: `plot(#{ ... })`, `save_text` and `kmh(v)`.
 
 use super::opts::{nums, Opts};
 use super::{doc, Api, OrRhai, Rr};
@@ -11,7 +11,7 @@ const PLOT_KEYS: &[&str] = &[
 ];
 const SERIES_KEYS: &[&str] = &["name", "x", "y", "style"];
 
-/// Register `plot` and `kmh`.
+/// Register `plot`, `save_text` and `kmh`.
 pub fn register(api: &mut Api) {
     let env = api.env.clone();
     api.reg(
@@ -38,6 +38,21 @@ plot(#{ file: "deck.png", title: "Deck deflection", x_label: "x (m)", y_label: "
         let (file, chart) = parse(&m).rhai()?;
         let path = output::resolve(&env.out_dir, &file).rhai()?;
         line_chart(&path, &chart).rhai()?;
+        Ok(path.display().to_string())
+    });
+
+    let env = api.env.clone();
+    api.reg(
+        "save_text",
+        doc(
+            "save_text(file, text) -> path",
+            "Write text (a report in Markdown, a table) to a file in the output folder, whole (temporary file, then rename), and return the path written.",
+            "let path = save_text(\"report.md\", \"# Report\\n\");\nprint(path);",
+        ),
+    )
+    .register_into_engine(api.engine, move |file: &str, text: &str| -> Rr<String> {
+        let path = output::resolve(&env.out_dir, file).rhai()?;
+        output::write_atomic(&path, text.as_bytes()).rhai()?;
         Ok(path.display().to_string())
     });
 
