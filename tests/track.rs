@@ -2,6 +2,7 @@
 //! weights add up, and a rail on pads and ballast behaves as a beam on an elastic foundation.
 
 use stayrail::model::{Material, Model, Section};
+use stayrail::script::{create_engine, ScriptEnv};
 use stayrail::solve::statics::{StaticSolver, StaticsOptions};
 use stayrail::solve::State;
 use stayrail::track::deck::{lay_track, TrackSpec};
@@ -102,4 +103,52 @@ fn rail_on_pads_and_ballast_is_a_winkler_beam() {
     // The other rail carries nothing.
     let other = st.u[t.rail_nodes[1][mid]][2];
     assert!(other.abs() < 1e-9 * w, "other rail moved {other}");
+}
+
+/// Requirement: a track laid off the deck axis (offset e) loads the deck eccentrically: two
+/// equal rail loads P at midspan twist a deck held in torsion at both ends by
+/// θ = T L / (4 G J), T = 2 P e (St Venant torsion of a shaft fixed at both ends, the torque
+/// at midspan; the rails spread it over a few sleepers, hence 3 %), and a second track at
+/// −e on the same deck is laid beside it.
+#[test]
+fn a_track_off_the_axis_twists_the_deck() {
+    let (engine, _) = create_engine(ScriptEnv::new(
+        std::env::temp_dir().join("stayrail-track-offset"),
+        None,
+    ));
+    let r: rhai::Map = engine
+        .eval(
+            r#"
+            let m = model();
+            let c = material(#{ e: 3.45e10, nu: 0.2, rho: 2500 });
+            let s = section(#{ a: 6.0, iy: 5.0, iz: 40.0, j: 0.5 });
+            let d = [];
+            for i in 0..=30 { d.push(m.node(i * 2.0, 0, 0)); }
+            for i in 0..30 { m.beam(d[i], d[i + 1], c, s); }
+            m.fix(d[0], "x y z rx");
+            m.fix(d[30], "y z rx");
+            let t = m.track(#{ deck: d, offset: 2.0, approach: 3.0 });
+            let t2 = m.track(#{ deck: d, offset: -2.0, approach: 3.0 });
+            m.statics();
+            let mid = 0; let y = [];
+            for (n, i) in t.rail_nodes("left") { if (m.coords(n)[0] - 30.0).abs() < 1e-9 { mid = i; } }
+            let left = t.rail_nodes("left")[mid]; let right = t.rail_nodes("right")[mid];
+            let before = m.disp(d[15])[3];
+            m.load(left, [0.0, 0.0, -1.0e5, 0.0, 0.0, 0.0]);
+            m.load(right, [0.0, 0.0, -1.0e5, 0.0, 0.0, 0.0]);
+            m.statics();
+            #{ rx: m.disp(d[15])[3] - before, yl: m.coords(left)[1], yr: m.coords(right)[1],
+               y2: m.coords(t2.rail_nodes("left")[mid])[1] }
+            "#,
+        )
+        .unwrap();
+    let g = 3.45e10 / (2.0 * 1.2);
+    let theta = 2.0 * 1.0e5 * 2.0 * 60.0 / (4.0 * g * 0.5);
+    let rx = r["rx"].as_float().unwrap();
+    println!("midspan twist {rx:.4e} rad, St Venant {theta:.4e} rad");
+    // the load on the left of the axis (y > 0) pushed down: rotation about +x is negative
+    assert!(((-rx) / theta - 1.0).abs() < 0.03, "{rx} vs {theta}");
+    assert_eq!(r["yl"].as_float().unwrap(), 2.75);
+    assert_eq!(r["yr"].as_float().unwrap(), 1.25);
+    assert_eq!(r["y2"].as_float().unwrap(), -1.25);
 }

@@ -68,6 +68,7 @@ fn track_spec(map: &Map) -> Result<TrackSpec> {
         &[
             "deck",
             "gauge",
+            "offset",
             "spacing",
             "height",
             "approach",
@@ -83,6 +84,7 @@ fn track_spec(map: &Map) -> Result<TrackSpec> {
     let d = TrackSpec::new(deck);
     Ok(TrackSpec {
         gauge: o.num_or("gauge", d.gauge)?,
+        offset: o.num_or("offset", d.offset)?,
         spacing: o.num_or("spacing", d.spacing)?,
         height: o.num_or("height", d.height)?,
         approach: o.num_or("approach", d.approach)?,
@@ -128,8 +130,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "track",
         doc(
-            "m.track(#{ deck, gauge, spacing, height, approach, rail, pad, ballast, sleeper_mass, ballast_density, ballast_area }) -> Track",
-            "Lay a ballasted two-layer track on a deck line (Zhu et al. 2019, Table 1): two rails (beams, default CHN60: 60.64 kg/m, E 2.059e11, iy 3.217e-5 vertical, iz 5.24e-6) on rail pads, half-sleepers (lumped mass sleeper_mass, default 125.5 kg), and ballast springs to the deck, continued on rigid ground for `approach` m (default 30) before and after the bridge. deck: deck node ids in order along +x, joined by deck beams (they are split at the sleepers, every `spacing` m, default 0.6, so each sleeper sits on a deck node). gauge: distance between rail centrelines (1.5 m); height: rails above the deck line (0.6 m). pad and ballast: #{ kx, ky, kz, cx, cy, cz } with x along the track, y lateral, z vertical, per rail seat; defaults pad k 50/280/50 MN/m and c 10/50/10 kN·s/m, ballast k 40/120/40 MN/m and c 52/70/52 kN·s/m (the paper's Table 1 lists lateral 280 and 120 MN/m). The ballast's mass (ballast_density 1800 kg/m³ × ballast_area 1.2 m² × spacing) is carried by the deck nodes.",
+            "m.track(#{ deck, gauge, offset, spacing, height, approach, rail, pad, ballast, sleeper_mass, ballast_density, ballast_area }) -> Track",
+            "Lay a ballasted two-layer track on a deck line (Zhu et al. 2019, Table 1): two rails (beams, default CHN60: 60.64 kg/m, E 2.059e11, iy 3.217e-5 vertical, iz 5.24e-6) on rail pads, half-sleepers (lumped mass sleeper_mass, default 125.5 kg), and ballast springs to the deck, continued on rigid ground for `approach` m (default 30) before and after the bridge. deck: deck node ids in order along +x, joined by deck beams (they are split at the sleepers, every `spacing` m, default 0.6, so each sleeper sits on a deck node). gauge: distance between rail centrelines (1.5 m); offset: the track's centreline from the deck line (m, +y to the left, default 0; the ballast reaches the deck line through rigid links, so a train on a track off the axis twists the deck; lay two tracks at ±offset for a double-track deck); height: rails above the deck line (0.6 m). pad and ballast: #{ kx, ky, kz, cx, cy, cz } with x along the track, y lateral, z vertical, per rail seat; defaults pad k 50/280/50 MN/m and c 10/50/10 kN·s/m, ballast k 40/120/40 MN/m and c 52/70/52 kN·s/m (the paper's Table 1 lists lateral 280 and 120 MN/m). The ballast's mass (ballast_density 1800 kg/m³ × ballast_area 1.2 m² × spacing) is carried by the deck nodes.",
             "let m = model();\nlet steel = material(#{ e: 2.06e11, rho: 7850 });\nlet s = section(#{ a: 0.8, iy: 1.5, iz: 20.0, j: 3.0 });\nlet d = [];\nfor i in 0..=4 { d.push(m.node(i * 6.0, 0, 0)); }\nfor i in 0..4 { m.beam(d[i], d[i + 1], steel, s); }\nm.fix(d[0], \"x y z rx\");\nm.fix(d[4], \"y z rx\");\nlet t = m.track(#{ deck: d, approach: 3.0, pad: #{ kz: 60e6 } });\nprint(t);\nm.gravity(9.81);\nm.statics();",
         ),
     )

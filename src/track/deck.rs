@@ -72,6 +72,10 @@ pub struct TrackSpec {
     pub deck: Vec<usize>,
     /// Distance between the rail centrelines (m).
     pub gauge: f64,
+    /// Lateral distance of the track's centreline from the deck line (m, +y to the left):
+    /// a track off the axis loads the deck eccentrically (through the rigid links from
+    /// the deck line to the ballast), so a train twists it.
+    pub offset: f64,
     /// Sleeper spacing (m).
     pub spacing: f64,
     /// Height of the rails above the deck line (m).
@@ -98,6 +102,7 @@ impl TrackSpec {
         TrackSpec {
             deck,
             gauge: 1.5,
+            offset: 0.0,
             spacing: 0.6,
             height: 0.6,
             approach: 30.0,
@@ -115,6 +120,43 @@ impl TrackSpec {
             ballast_area: 1.2,
         }
     }
+}
+
+/// The deck line through `deck`: each pair of consecutive nodes, or, where a track laid
+/// before split the beam between them at its sleepers, the chain of beam pieces that now
+/// joins them (so that a second track can be laid on the same deck nodes).
+fn deck_line(model: &Model, deck: &[usize]) -> Vec<usize> {
+    let mut beams_at: std::collections::HashMap<usize, Vec<usize>> = Default::default();
+    for e in &model.elements {
+        if let ElementDef::Beam(b) = e {
+            beams_at.entry(b.nodes[0]).or_default().push(b.nodes[1]);
+            beams_at.entry(b.nodes[1]).or_default().push(b.nodes[0]);
+        }
+    }
+    let mut line = vec![deck[0]];
+    for w in deck.windows(2) {
+        let (b, xb) = (w[1], model.nodes[w[1]][0]);
+        let mut cur = w[0];
+        // follow the pieces towards b: the neighbour ahead along x, nearest first
+        while cur != b {
+            let xc = model.nodes[cur][0];
+            let next = beams_at.get(&cur).and_then(|ns| {
+                ns.iter()
+                    .copied()
+                    .filter(|&n| model.nodes[n][0] > xc && model.nodes[n][0] <= xb)
+                    .min_by(|&p, &q| model.nodes[p][0].total_cmp(&model.nodes[q][0]))
+            });
+            match next {
+                Some(n) if n == b || !deck.contains(&n) => cur = n,
+                // no piece towards b: leave the pair for the check that names it
+                _ => {
+                    cur = b;
+                }
+            }
+            line.push(cur);
+        }
+    }
+    line
 }
 
 /// The track as laid: what a train runs on.
@@ -152,6 +194,12 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
             return Err(Error::input(format!("{ctx}: '{k}' must be > 0, got {v}")));
         }
     }
+    if !spec.offset.is_finite() {
+        return Err(Error::input(format!(
+            "{ctx}: 'offset' must be a finite distance, got {}",
+            spec.offset
+        )));
+    }
     for (k, v) in [
         ("approach", spec.approach),
         ("ballast_density", spec.ballast_density),
@@ -166,9 +214,10 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     for &n in &spec.deck {
         model.check_node(ctx, n)?;
     }
+    let deck_line = deck_line(model, &spec.deck);
     // The deck beams joining consecutive deck nodes, and the deck line's stations.
-    let mut beams = Vec::with_capacity(spec.deck.len() - 1);
-    for w in spec.deck.windows(2) {
+    let mut beams = Vec::with_capacity(deck_line.len() - 1);
+    for w in deck_line.windows(2) {
         let e = model
             .elements
             .iter()
@@ -195,8 +244,8 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     // `snap` of a deck node sits on that node (its ballast spring reaches it through the
     // rigid link's offset); the others split the deck beam there. Without the snap a split
     // could leave a deck piece of a micrometre, whose stiffness ruins the conditioning.
-    let x0 = model.nodes[spec.deck[0]][0];
-    let x1 = model.nodes[*spec.deck.last().expect("two nodes")][0];
+    let x0 = model.nodes[deck_line[0]][0];
+    let x1 = model.nodes[*deck_line.last().expect("two nodes")][0];
     let snap = 0.1 * spec.spacing;
     let nst = ((x1 - x0) / spec.spacing + 1e-9).floor() as usize;
     let mut stations_on_deck: Vec<(f64, usize)> = Vec::with_capacity(nst + 1);
@@ -204,10 +253,10 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     let mut k = 0;
     for st in 0..=nst {
         let x = x0 + st as f64 * spec.spacing;
-        while k + 1 < beams.len() && x >= model.nodes[spec.deck[k + 1]][0] {
+        while k + 1 < beams.len() && x >= model.nodes[deck_line[k + 1]][0] {
             k += 1;
         }
-        let (a, b) = (spec.deck[k], spec.deck[k + 1]);
+        let (a, b) = (deck_line[k], deck_line[k + 1]);
         let (xa, xb) = (model.nodes[a][0], model.nodes[b][0]);
         if x - xa < snap {
             stations_on_deck.push((x, a));
@@ -222,7 +271,7 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
         if xs.is_empty() {
             continue;
         }
-        let (a, b) = (spec.deck[k], spec.deck[k + 1]);
+        let (a, b) = (deck_line[k], deck_line[k + 1]);
         let (xa, xb) = (model.nodes[a][0], model.nodes[b][0]);
         // Fractions along the beam's own node order.
         let ElementDef::Beam(Beam { nodes, .. }) = model.elements[e] else {
@@ -256,8 +305,8 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     };
     // Stations: approach before, deck, approach after; each with its deck node (if any)
     // and the deck line's height.
-    let z_in = model.nodes[spec.deck[0]][2];
-    let z_out = model.nodes[*spec.deck.last().expect("two nodes")][2];
+    let z_in = model.nodes[deck_line[0]][2];
+    let z_out = model.nodes[*deck_line.last().expect("two nodes")][2];
     let mut stations: Vec<(f64, Option<usize>, f64)> = Vec::new();
     for k in (1..=napp).rev() {
         stations.push((x0 - k as f64 * spec.spacing, None, z_in));
@@ -271,7 +320,7 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     }
     for &(x, deck, z) in &stations {
         track.x.push(x);
-        for (side, y) in [(0, half), (1, -half)] {
+        for (side, y) in [(0, spec.offset + half), (1, spec.offset - half)] {
             let rail = model.add_node([x, y, z + spec.height])?;
             let sleeper = model.add_node([x, y, z + 0.5 * spec.height])?;
             model.add_mass(sleeper, spec.sleeper_mass)?;
