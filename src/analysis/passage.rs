@@ -776,15 +776,11 @@ pub fn passage(
     let mut recorded = ts.time;
     let mut stop = None;
     for n in 1..=steps {
-        match nm.step_coupled(&mut ts, &mut coupling) {
-            Ok(()) => {}
-            Err(Error::NoConvergence(why)) => {
-                stop = Some(Stop {
-                    time: ts.time,
-                    step: ts.step,
-                    steps,
-                    reason: format!("passage: {why}"),
-                });
+        let result = nm.step_coupled(&mut ts, &mut coupling);
+        match Stop::after(result, "passage", &ts, steps) {
+            Ok(None) => {}
+            Ok(Some(s)) => {
+                stop = Some(s);
                 break;
             }
             Err(e) => {

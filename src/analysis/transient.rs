@@ -5,7 +5,7 @@ use crate::model::Model;
 use crate::results::{History, Progress, RecordSpec, Recorder, Stop};
 use crate::solve::newmark::{Newmark, TransientOptions};
 use crate::solve::State;
-use crate::{Error, Result};
+use crate::Result;
 use std::time::Instant;
 
 /// Run a transient analysis of `model` from `start` for `opts.duration`, recording as
@@ -33,15 +33,11 @@ pub fn transient(
     let mut recorded = ts.time;
     let mut stop = None;
     for _ in 0..steps {
-        match nm.step(&mut ts) {
-            Ok(()) => {}
-            Err(Error::NoConvergence(why)) => {
-                stop = Some(Stop {
-                    time: ts.time,
-                    step: ts.step,
-                    steps,
-                    reason: format!("transient: {why}"),
-                });
+        let result = nm.step(&mut ts);
+        match Stop::after(result, "transient", &ts, steps) {
+            Ok(None) => {}
+            Ok(Some(s)) => {
+                stop = Some(s);
                 break;
             }
             Err(e) => {

@@ -321,6 +321,29 @@ pub struct Stop {
     pub reason: String,
 }
 
+impl Stop {
+    /// What a step's `result` means for a run of `steps` steps named `ctx`, now at `ts`:
+    /// nothing when it converged, a stop at the last converged state when it did not,
+    /// and any other failure (bad input, an interrupt) passed on.
+    pub fn after(
+        result: Result<()>,
+        ctx: &str,
+        ts: &TransientState,
+        steps: usize,
+    ) -> Result<Option<Stop>> {
+        match result {
+            Ok(()) => Ok(None),
+            Err(Error::NoConvergence(why)) => Ok(Some(Stop {
+                time: ts.time,
+                step: ts.step,
+                steps,
+                reason: format!("{ctx}: {why}"),
+            })),
+            Err(e) => Err(e),
+        }
+    }
+}
+
 impl std::fmt::Display for Stop {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
