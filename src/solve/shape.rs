@@ -277,9 +277,13 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
         let b = best.as_ref().expect("set above");
         step_from(model, opts, b, mu)?;
     }
-    // a cable that the targets would drive below zero is the likely reason
+    // the model keeps the best initial forces found; a cable that the targets would drive
+    // below zero is the likely reason for the failure
     let mut why = String::new();
     if let Some(b) = &best {
+        for (k, &s) in opts.stays.iter().enumerate() {
+            model.stays[s].tension = b.p0[k];
+        }
         let rhs = -(b.j.transpose() * &b.r);
         if let Some(dp) = (b.j.transpose() * &b.j).lu().solve(&rhs) {
             let k = (0..dp.len()).fold(0, |w, k| {
