@@ -57,3 +57,22 @@ fn every_example_script_runs() {
         let _ = std::fs::remove_dir_all(&out);
     }
 }
+
+/// Requirement: the long scripts (scripts/long/, scripts/case_study/), which the suite does
+/// not run for their length, at least parse.
+#[test]
+fn long_scripts_parse() {
+    let (engine, _) = stayrail::script::create_engine(stayrail::script::ScriptEnv::new(
+        std::env::temp_dir(),
+        None,
+    ));
+    let mut scripts = scripts_in("scripts/long");
+    scripts.extend(scripts_in("scripts/case_study"));
+    assert!(scripts.len() >= 5, "{scripts:?}");
+    for s in &scripts {
+        let src = std::fs::read_to_string(s).unwrap();
+        if let Err(e) = engine.compile(&src) {
+            panic!("{}: {e}", s.display());
+        }
+    }
+}
