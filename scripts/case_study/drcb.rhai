@@ -143,7 +143,7 @@ report += "## Passage: SS4 + 30 C80 at 120 km/h on FRA class 5 (Figs. 10-20)\n\n
 let irr = irregularity(#{ spectrum: "fra5", seed: 2019, length: 4000.0, wavelengths: [1.0, 150.0] });
 let rows = [];
 for kind in ["mecs", "oecs"] {
-    let b = bridges::drcb(#{ cables: kind, track: true });
+    let b = bridges::drcb(#{ cables: kind, track: true, approach: tr.length() + 5.0 });
     b.model.shape(b.shape);
     let o = #{ track: b.track, speed: paper.speed, dt: 0.001, irregularity: irr,
                damping: #{ zeta: 0.02, f1: 0.27, f2: 3.0 }, record: #{ nodes: b.mid, cables: [b.longest, b.stabilisers[0]] },
