@@ -250,7 +250,7 @@ private fn cable_stayed_spans(o) {
             for k in 0..nst {
                 let d = f0 + k * ds;
                 let x = xt + dir * d;
-                if x <= 0.0 || x >= total {
+                if x < -1e-9 || x > total + 1e-9 {
                     throw `bridges::cable_stayed: stay ${k} of the tower at x = ${xt} m would anchor at x = ${x} m, off the deck (fewer 'stays' or a smaller 'spacing')`;
                 }
                 let z = if layout == "fan" { z_hi }

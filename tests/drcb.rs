@@ -141,9 +141,10 @@ fn drcb_mecs_frequencies_match_the_paper() {
 }
 
 /// Requirement: the generator builds any number of spans and towers, H or Y towers, one or
-/// two cable planes, fan, semi-harp and harp layouts: a fan's stays all meet at the top, a
-/// harp's are parallel (tower anchor height over distance from the tower is the same for
-/// every stay), a single plane lies on the bridge axis; and every layout finds its shape.
+/// two cable planes, fan, semi-harp and harp layouts, backstays to the anchor piers: a
+/// fan's stays all meet at the top, a harp's are parallel (tower anchor height over
+/// distance from the tower is the same for every stay), a single plane lies on the bridge
+/// axis, a backstay over a pier keeps its force; and every layout finds its shape.
 #[test]
 fn generator_builds_layouts_and_tower_shapes() {
     let r = eval(
@@ -172,6 +173,15 @@ fn generator_builds_layouts_and_tower_shapes() {
         out.single = slopes(b);
         out.single_shape = b.model.shape(b.shape).max_disp;
         out.towers = b.towers.len();
+        // backstays down to the anchor piers: the end towers' last stays anchor at x = 0
+        // and 360 m, over the piers, and keep their initial force
+        let o = common; o.back_first = 15.0; o.back_spacing = 15.0;
+        let b = bridges::cable_stayed(o);
+        let ends = 0;
+        for a in b.anchors { let x = b.model.coords(a)[0]; if x.abs() < 1e-9 || (x - 360.0).abs() < 1e-9 { ends += 1; } }
+        out.backstays = ends;
+        out.backstay_shape = b.model.shape(b.shape).max_disp;
+        out.backstay_cables = b.stays.len() - b.shape.cables.len() + b.ties.len();
         out
         "#,
     );
@@ -210,7 +220,9 @@ fn generator_builds_layouts_and_tower_shapes() {
     // 3 towers × 2 sides × 4 stays, in two planes or one
     assert_eq!(fan.len(), 48);
     assert_eq!(single.len(), 24);
-    for k in ["fan_shape", "semi-harp_shape", "harp_shape", "single_shape"] {
+    assert_eq!(r["backstays"].as_int().unwrap(), 4, "two planes at each end pier");
+    assert_eq!(r["backstay_cables"].as_int().unwrap(), 4, "kept out of the shape's unknowns");
+    for k in ["fan_shape", "semi-harp_shape", "harp_shape", "single_shape", "backstay_shape"] {
         assert!(num(&r, k) <= 1e-4, "{k}: {}", num(&r, k));
     }
 }
