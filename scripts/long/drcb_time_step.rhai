@@ -2,7 +2,8 @@
 // SS4 + 30 C80 at 120 km/h on FRA class 5 onto the MECS bridge (bridges::drcb with its
 // track) for the first `seconds` of the crossing (the train enters the bridge at t = 0),
 // once with dt = 1 ms and once with 2 ms; prints the peaks that design uses and their
-// differences. About 20 minutes for 6 s.
+// differences. For 6 s the 1 ms run takes about 16 minutes; the 2 ms run longer still
+// (about an hour: its coupled steps are cut), so set `seconds` lower for a first look.
 //
 //   cargo run --release -- run scripts/long/drcb_time_step.rhai
 import "bridges" as bridges;
