@@ -220,9 +220,23 @@ fn generator_builds_layouts_and_tower_shapes() {
     // 3 towers × 2 sides × 4 stays, in two planes or one
     assert_eq!(fan.len(), 48);
     assert_eq!(single.len(), 24);
-    assert_eq!(r["backstays"].as_int().unwrap(), 4, "two planes at each end pier");
-    assert_eq!(r["backstay_cables"].as_int().unwrap(), 4, "kept out of the shape's unknowns");
-    for k in ["fan_shape", "semi-harp_shape", "harp_shape", "single_shape", "backstay_shape"] {
+    assert_eq!(
+        r["backstays"].as_int().unwrap(),
+        4,
+        "two planes at each end pier"
+    );
+    assert_eq!(
+        r["backstay_cables"].as_int().unwrap(),
+        4,
+        "kept out of the shape's unknowns"
+    );
+    for k in [
+        "fan_shape",
+        "semi-harp_shape",
+        "harp_shape",
+        "single_shape",
+        "backstay_shape",
+    ] {
         assert!(num(&r, k) <= 1e-4, "{k}: {}", num(&r, k));
     }
 }
