@@ -416,7 +416,7 @@ fn code_check_holds_the_deck_to_the_code_limits() {
            let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, duration: 0.01, record: #{ nodes: [b.d[15]] } });
            code_check(p, #{ spans: [#{ node: b.d[15], length: 60.0 }] });"#);
     assert!(
-        e.contains("code_check: missing required key 'speed'") || e.contains("'speed'"),
+        e.contains("code_check: missing key 'speed'; accepted keys: deck, spans, speed, track"),
         "{e}"
     );
     let e = err(r#"let b = bridge(); let tr = train([lib::hs_car()]);

@@ -53,7 +53,6 @@ fn drcb_follows_the_papers_layout() {
         }
         let stab = [];
         for c in b.stabilisers { stab.push(chord(m, c)); }
-        let areas = [];
         let t = b.towers[1];
         #{ stays: b.stays.len(), stabilisers: b.stabilisers.len(), length: b.supports[6],
            spans: b.supports, top: m.coords(t.top)[2], base: m.coords(t.legs[0][0])[2],

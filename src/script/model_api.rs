@@ -3,7 +3,7 @@
 //! `m.mass`, `m.load`, `m.gravity`, `m.coords`, `m.cable_nodes`, `m.statics`, `st.disp`,
 //! `st.reaction`, `m.tension`, `m.shape`.
 
-use super::opts::{finite, index, to_array, vec_n, Opts};
+use super::opts::{finite, index, reject_unknown, to_array, vec_n, Opts};
 use super::{doc, Api, Doc, OrRhai, Rr};
 use crate::model::cable::StaySpec;
 use crate::model::{Material, Model, Section};
@@ -194,20 +194,6 @@ fn tensions(s: &Session, stay: usize) -> Vec<f64> {
         .elements
         .iter()
         .map(|&e| segment_force(&s.model, &s.state, e))
-        .collect()
-}
-
-/// The maps of the array under `key` of shape's options (none when it is absent).
-fn target_maps(o: &Opts, key: &str) -> Result<Vec<Map>> {
-    let Some(v) = o.get(key) else {
-        return Ok(Vec::new());
-    };
-    let what = || Error::input(format!("shape: '{key}' must be an array of maps"));
-    v.clone()
-        .try_cast::<Array>()
-        .ok_or_else(what)?
-        .into_iter()
-        .map(|m| m.try_cast::<Map>().ok_or_else(what))
         .collect()
 }
 
@@ -643,7 +629,7 @@ pub fn register(api: &mut Api) {
             )?;
             let nodes = o.indices_opt("nodes")?.unwrap_or_default();
             let mut targets = ShapeTarget::level(&nodes);
-            for (i, h) in target_maps(&o, "hold")?.iter().enumerate() {
+            for (i, h) in o.maps_opt("hold", "maps #{ node, dof, value }")?.iter().enumerate() {
                 let ctx = format!("shape: hold[{i}]");
                 let h = Opts::new(h, &ctx, &["node", "dof", "value"])?;
                 let dof = dof_index(&h.req_str("dof")?)?;
@@ -656,7 +642,7 @@ pub fn register(api: &mut Api) {
                     value: h.num_or("value", 0.0)?,
                 });
             }
-            for (i, t) in target_maps(&o, "tension")?.iter().enumerate() {
+            for (i, t) in o.maps_opt("tension", "maps #{ cable, value }")?.iter().enumerate() {
                 let ctx = format!("shape: tension[{i}]");
                 let t = Opts::new(t, &ctx, &["cable", "value"])?;
                 targets.push(ShapeTarget::Tension {
@@ -705,16 +691,7 @@ pub fn register(api: &mut Api) {
     )
     .register_into_engine(api.engine, |o: Map, name: &str, accepted: Array| -> Rr<()> {
         let keys: Vec<String> = accepted.iter().map(|k| k.to_string()).collect();
-        for k in o.keys() {
-            if !keys.iter().any(|a| a == k.as_str()) {
-                return Err(Error::input(format!(
-                    "{name}: unknown key '{k}'; accepted keys: {}",
-                    keys.join(", ")
-                )))
-                .rhai();
-            }
-        }
-        Ok(())
+        reject_unknown(&o, name, &keys).rhai()
     });
 
     api.reg(

@@ -82,6 +82,22 @@ pub fn to_array(xs: &[f64]) -> Array {
     xs.iter().map(|&x| Dynamic::from_float(x)).collect()
 }
 
+/// Reject a key of `map` that is not in `accepted`, naming `ctx` and listing the accepted
+/// keys: the check of every options map, the built-in functions' and the Rhai generators'
+/// (`check_keys`).
+pub fn reject_unknown<S: AsRef<str>>(map: &Map, ctx: &str, accepted: &[S]) -> Result<()> {
+    for k in map.keys() {
+        if !accepted.iter().any(|a| a.as_ref() == k.as_str()) {
+            let list: Vec<&str> = accepted.iter().map(|a| a.as_ref()).collect();
+            return Err(Error::input(format!(
+                "{ctx}: unknown key '{k}'; accepted keys: {}",
+                list.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// An option map checked against the keys a function accepts.
 ///
 /// ```ignore
@@ -98,14 +114,7 @@ pub struct Opts<'a> {
 impl<'a> Opts<'a> {
     /// Check that every key of `map` is in `accepted`; `ctx` names the function in errors.
     pub fn new(map: &'a Map, ctx: &'a str, accepted: &'static [&'static str]) -> Result<Self> {
-        for k in map.keys() {
-            if !accepted.contains(&k.as_str()) {
-                return Err(Error::input(format!(
-                    "{ctx}: unknown key '{k}'; accepted keys: {}",
-                    accepted.join(", ")
-                )));
-            }
-        }
+        reject_unknown(map, ctx, accepted)?;
         Ok(Opts { map, ctx, accepted })
     }
 
@@ -216,6 +225,27 @@ impl<'a> Opts<'a> {
         self.get(key)
             .map(|v| indices(v, &self.what(key)))
             .transpose()
+    }
+
+    /// An optional finite number.
+    pub fn num_opt(&self, key: &str) -> Result<Option<f64>> {
+        self.get(key)
+            .map(|v| finite(v, &self.what(key)))
+            .transpose()
+    }
+
+    /// An optional array of option maps (each item `shape`, as errors describe it).
+    pub fn maps_opt(&self, key: &str, shape: &str) -> Result<Vec<Map>> {
+        let Some(v) = self.get(key) else {
+            return Ok(Vec::new());
+        };
+        let what = || Error::input(format!("{} must be an array of {shape}", self.what(key)));
+        v.clone()
+            .try_cast::<Array>()
+            .ok_or_else(what)?
+            .into_iter()
+            .map(|m| m.try_cast::<Map>().ok_or_else(what))
+            .collect()
     }
 
     /// An optional nested option map.

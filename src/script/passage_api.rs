@@ -371,29 +371,15 @@ fn checks(h: &crate::results::History, o: &Map) -> Result<Array> {
     let o = Opts::new(o, "code_check", &["deck", "spans", "speed", "track"])?;
     let deck = o.indices_opt("deck")?.unwrap_or_default();
     let mut spans = Vec::new();
-    if let Some(v) = o.get("spans") {
-        let arr = v.clone().try_cast::<Array>().ok_or_else(|| {
-            Error::input(
-                "code_check: 'spans' must be an array of #{ node, length, static_deflection }",
-            )
-        })?;
-        for (i, s) in arr.into_iter().enumerate() {
-            let ctx = format!("code_check: spans[{i}]");
-            let m = s.try_cast::<Map>().ok_or_else(|| {
-                Error::input(format!(
-                    "{ctx} must be a map #{{ node, length, static_deflection }}"
-                ))
-            })?;
-            let so = Opts::new(&m, &ctx, &["node", "length", "static_deflection"])?;
-            spans.push(SpanCheck {
-                node: index(so.req("node")?, &format!("{ctx}: 'node'"))?,
-                length: so.req_num("length")?,
-                static_deflection: match so.get("static_deflection") {
-                    Some(_) => Some(so.req_num("static_deflection")?),
-                    None => None,
-                },
-            });
-        }
+    let shape = "maps #{ node, length, static_deflection }";
+    for (i, m) in o.maps_opt("spans", shape)?.iter().enumerate() {
+        let ctx = format!("code_check: spans[{i}]");
+        let so = Opts::new(m, &ctx, &["node", "length", "static_deflection"])?;
+        spans.push(SpanCheck {
+            node: index(so.req("node")?, &format!("{ctx}: 'node'"))?,
+            length: so.req_num("length")?,
+            static_deflection: so.num_opt("static_deflection")?,
+        });
     }
     let speed = if spans.is_empty() {
         o.num_or("speed", 0.0)?

@@ -571,21 +571,18 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
         let ke: f64 = x.iter().zip(mx).map(|(a, b)| a * b).sum();
         let kc: f64 = x.iter().zip(&cable_mass).map(|(a, c)| c * a * a).sum();
         cable_fraction.push((kc / ke).clamp(0.0, 1.0));
-        let mut dirs = [0.0; 4];
-        for (q, &(_, d)) in asm.dofs.eq_dof.iter().enumerate() {
-            if d < 4 && cable_mass[q] == 0.0 {
-                dirs[d] += x[q] * mx[q];
-            }
-        }
-        let structure = (ke - kc).max(f64::MIN_POSITIVE);
-        direction.push(dirs.map(|e| (e / structure).clamp(0.0, 1.0)));
-        let mut g = [0.0; 3];
+        let (mut g, mut dirs) = ([0.0; 3], [0.0; 4]);
         for (q, &(_, d)) in asm.dofs.eq_dof.iter().enumerate() {
             if d < 3 {
                 g[d] += mx[q];
             }
+            if d < 4 && cable_mass[q] == 0.0 {
+                dirs[d] += x[q] * mx[q];
+            }
         }
         gamma.push(g);
+        let structure = (ke - kc).max(f64::MIN_POSITIVE);
+        direction.push(dirs.map(|e| (e / structure).clamp(0.0, 1.0)));
     }
     let mut dir_mass = [0.0; 3];
     let mut r = vec![0.0; n];

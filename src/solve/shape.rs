@@ -222,21 +222,11 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
             }
         }
         let iw = r.iamax();
-        worst = format!(
-            "{} misses by {:.3e} {}",
-            opts.targets[iw].describe(),
-            r[iw].abs()
-                * if matches!(opts.targets[iw], ShapeTarget::Disp { .. }) {
-                    opts.tol
-                } else {
-                    1.0
-                },
-            if matches!(opts.targets[iw], ShapeTarget::Disp { .. }) {
-                "m"
-            } else {
-                "tolerances"
-            }
-        );
+        let miss = match opts.targets[iw] {
+            ShapeTarget::Disp { .. } => format!("{:.3e} m", r[iw].abs() * opts.tol),
+            ShapeTarget::Tension { .. } => format!("{:.3e} tolerances", r[iw].abs()),
+        };
+        worst = format!("{} misses by {miss}", opts.targets[iw].describe());
         if r.amax() <= 1.0 {
             let tensions = opts.stays.iter().map(|&s| model.stays[s].tension).collect();
             return Ok((
@@ -311,7 +301,7 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
 
 /// `∂P/∂P0` of segment `e` of stay `s` at fixed geometry: 1 for a MECS segment, whose law
 /// is `P = P0 + (E·A/L0)(L − L0)`; for a one-element (OECS) stay, whose modulus is Ernst's
-/// at the stress P0/A, `1 + (∂E_eq/∂P0)(A/L0)(L − L0)`, with `E_eq = E/(1 + c/σ³)`,
+/// at the stress P0/A, `1 + (∂E_eq/∂P0)(A/L0)(L − L0) = 1 + (∂E_eq/∂σ)(L − L0)/L0`, with `E_eq = E/(1 + c/σ³)`,
 /// `c = (γ l_h)² E/12`, so that `∂E_eq/∂σ = 3 E_eq² c / (E σ⁴)`.
 fn force_per_p0(model: &Model, state: &State, s: usize, e: usize) -> f64 {
     let stay = &model.stays[s];
@@ -327,7 +317,7 @@ fn force_per_p0(model: &Model, state: &State, s: usize, e: usize) -> f64 {
     let c_over = stay.e / c.modulus - 1.0;
     let de_dsigma = 3.0 * c.modulus * c.modulus * c_over / (stay.e * sigma);
     let l0 = model.length_between([p, q]);
-    1.0 + de_dsigma / stay.area * stay.area / l0 * c.elongation
+    1.0 + de_dsigma * c.elongation / l0
 }
 
 /// Set the P0 of `opts.stays` one damped Newton step from `b`: (JᵀJ + μ·diag(JᵀJ)) ΔP =

@@ -146,13 +146,8 @@ fn deck_line(model: &Model, deck: &[usize]) -> Vec<usize> {
                     .filter(|&n| model.nodes[n][0] > xc && model.nodes[n][0] <= xb)
                     .min_by(|&p, &q| model.nodes[p][0].total_cmp(&model.nodes[q][0]))
             });
-            match next {
-                Some(n) if n == b || !deck.contains(&n) => cur = n,
-                // no piece towards b: leave the pair for the check that names it
-                _ => {
-                    cur = b;
-                }
-            }
+            // without a piece towards b, the pair is left for the check that names it
+            cur = next.filter(|&n| n == b || !deck.contains(&n)).unwrap_or(b);
             line.push(cur);
         }
     }
