@@ -56,7 +56,7 @@ fn orthonormality_and_count(model: &Model, state: &State, md: &Modes, sigma: f64
         }
     }
     let shifted: Vec<f64> = kv.iter().zip(&mv).map(|(k, m)| k - sigma * m).collect();
-    let mut fac = Factor::new(n, &asm.col_ptr, &asm.row_idx);
+    let mut fac = Factor::new(n, &asm.col_ptr, &asm.row_idx).unwrap();
     fac.factorize(&shifted).unwrap();
     (worst, fac.negative_pivots)
 }

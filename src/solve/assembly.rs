@@ -54,6 +54,69 @@ pub struct Assembler {
     node_maps: Vec<ElemMap>,
     eqs: Vec<usize>,
     slots: Vec<usize>,
+    /// Node ranges for assembling resisting forces on several threads (empty: one).
+    parts: Vec<Part>,
+}
+
+/// One thread's share of a parallel force assembly: the nodes it writes and every element
+/// at one of them. An element whose nodes fall in two parts is evaluated by both, each
+/// adding only to its own nodes, so no two threads write the same node and every node
+/// receives its elements' forces in the serial order (the sums are bit for bit the same).
+#[derive(Debug, Clone)]
+struct Part {
+    nodes: std::ops::Range<usize>,
+    elements: Vec<usize>,
+}
+
+/// Below this many elements a force assembly is not worth splitting over threads.
+const PARALLEL_MIN_ELEMENTS: usize = 4000;
+
+/// Split the nodes into `threads` ranges of about equal element work (an element counted
+/// at its first node; a beam's corotational response costs several springs'), and list
+/// each range's elements.
+fn partition(model: &Model, threads: usize) -> Vec<Part> {
+    if threads < 2 || model.elements.len() < PARALLEL_MIN_ELEMENTS {
+        return Vec::new();
+    }
+    let cost = |e: &ElementDef| match e {
+        ElementDef::Beam(_) => 8.0,
+        ElementDef::Cable(_) => 3.0,
+        ElementDef::Spring(_) => 1.0,
+    };
+    let nn = model.nodes.len();
+    let mut work = vec![0.0; nn];
+    for e in &model.elements {
+        let [a, b] = e.nodes();
+        work[a.min(b)] += cost(e);
+    }
+    let total: f64 = work.iter().sum();
+    let mut bounds = vec![0];
+    let mut acc = 0.0;
+    for (n, w) in work.iter().enumerate() {
+        acc += w;
+        if acc >= total * bounds.len() as f64 / threads as f64 && bounds.len() < threads {
+            bounds.push(n + 1);
+        }
+    }
+    bounds.push(nn);
+    bounds.dedup();
+    let mut parts: Vec<Part> = bounds
+        .windows(2)
+        .map(|w| Part {
+            nodes: w[0]..w[1],
+            elements: Vec::new(),
+        })
+        .collect();
+    let part_of = |n: usize| bounds.partition_point(|&b| b <= n) - 1;
+    for (id, e) in model.elements.iter().enumerate() {
+        let [a, b] = e.nodes();
+        let (pa, pb) = (part_of(a), part_of(b));
+        parts[pa].elements.push(id);
+        if pb != pa {
+            parts[pb].elements.push(id);
+        }
+    }
+    parts
 }
 
 impl Assembler {
@@ -171,6 +234,7 @@ impl Assembler {
             node_maps,
             eqs,
             slots,
+            parts: partition(model, rayon::current_num_threads()),
         })
     }
 
@@ -320,6 +384,10 @@ impl Assembler {
         mut values: Option<&mut [f64]>,
         keep: Option<&[bool]>,
     ) {
+        if values.is_none() && keep.is_none() && !self.parts.is_empty() {
+            forces_in_parts(model, state, &self.parts, fnode);
+            return;
+        }
         fnode.fill([0.0; 6]);
         if let Some(v) = values.as_deref_mut() {
             v.fill(0.0);
@@ -575,6 +643,36 @@ pub fn element_response(
     e.response(model, &state.trial(model, e), &state.elements[id], f, k);
 }
 
+/// The resisting forces of `parts` (node ranges in order, covering `fnode`) assembled on
+/// as many threads: halves of the list run side by side on disjoint halves of `fnode`.
+fn forces_in_parts(model: &Model, state: &State, parts: &[Part], fnode: &mut [NodeVec]) {
+    if let [part] = parts {
+        let first = part.nodes.start;
+        fnode.fill([0.0; 6]);
+        let mut f = [0.0; 12];
+        for &id in &part.elements {
+            f.fill(0.0);
+            element_response(model, state, id, &mut f, None);
+            let e = &model.elements[id];
+            let nd = e.element().node_dofs();
+            for (k, n) in e.nodes().into_iter().enumerate() {
+                if part.nodes.contains(&n) {
+                    for d in 0..nd {
+                        fnode[n - first][d] += f[k * nd + d];
+                    }
+                }
+            }
+        }
+        return;
+    }
+    let mid = parts.len() / 2;
+    let (lo, hi) = fnode.split_at_mut(parts[mid].nodes.start - parts[0].nodes.start);
+    rayon::join(
+        || forces_in_parts(model, state, &parts[..mid], lo),
+        || forces_in_parts(model, state, &parts[mid..], hi),
+    );
+}
+
 /// Rotate a slave's offset with its master: `R_m · (x_s − x_m)`.
 pub fn rotated_offset(rot: &M3<f64>, offset: &[f64; 3]) -> [f64; 3] {
     mat_vec(rot, offset)
@@ -588,16 +686,23 @@ mod tests {
     /// A beam with a rigid-link offset anchor, a stay to it and a spring.
     fn model() -> Model {
         let mut m = Model::new();
-        let (mat, sec) = crate::model::fixtures::steel_section(&mut m);
-        let a = m.add_node([0.0, 0.0, 0.0]).unwrap();
-        let b = m.add_node([10.0, 0.0, 0.0]).unwrap();
-        let c = m.add_node([20.0, 0.0, 0.0]).unwrap();
+        add_unit(&mut m, 0.0);
+        m
+    }
+
+    /// One copy of [`model`]'s structure, shifted `y` sideways.
+    fn add_unit(m: &mut Model, y: f64) {
+        let (mat, sec) = crate::model::fixtures::steel_section(m);
+        let node = |m: &mut Model, p: [f64; 3]| m.add_node([p[0], p[1] + y, p[2]]).unwrap();
+        let a = node(m, [0.0, 0.0, 0.0]);
+        let b = node(m, [10.0, 0.0, 0.0]);
+        let c = node(m, [20.0, 0.0, 0.0]);
         m.add_beam(a, b, mat, sec, None).unwrap();
         m.add_beam(b, c, mat, sec, None).unwrap();
         m.fix(a, "all").unwrap();
-        let anchor = m.add_node([10.0, 3.0, 0.5]).unwrap();
+        let anchor = node(m, [10.0, 3.0, 0.5]);
         m.add_rigid(b, anchor).unwrap();
-        let top = m.add_node([0.0, 3.0, 12.0]).unwrap();
+        let top = node(m, [0.0, 3.0, 12.0]);
         m.fix(top, "all").unwrap();
         m.add_stay(
             top,
@@ -612,12 +717,41 @@ mod tests {
             },
         )
         .unwrap();
-        let g = m.add_node([20.0, -2.0, 0.0]).unwrap();
+        let g = node(m, [20.0, -2.0, 0.0]);
         m.add_rigid(c, g).unwrap();
-        let ground = m.add_node([20.0, -2.0, -1.0]).unwrap();
+        let ground = node(m, [20.0, -2.0, -1.0]);
         m.fix(ground, "all").unwrap();
         m.add_spring(g, ground, [1e6, 2e6, 3e6], [0.0; 3]).unwrap();
-        m
+    }
+
+    /// Requirement: resisting forces assembled in parts on several threads equal the
+    /// serial assembly bit for bit (beams, stay segments, springs, rigid-link slaves).
+    #[test]
+    fn parallel_forces_equal_serial_forces() {
+        let mut m = Model::new();
+        for k in 0..700 {
+            add_unit(&mut m, 10.0 * k as f64);
+        }
+        assert!(m.elements.len() >= PARALLEL_MIN_ELEMENTS);
+        let asm = Assembler::new(&m).unwrap();
+        let mut st = State::undeformed(&m);
+        let dx: Vec<f64> = (0..asm.neq())
+            .map(|i| 0.01 * ((i as f64 * 1.7).sin()))
+            .collect();
+        asm.update(&mut st, &dx);
+        let mut serial = vec![[1.0; 6]; m.nodes.len()];
+        asm.resisting_of(&m, &st, &mut serial, None, &vec![true; m.elements.len()]);
+        for threads in [2, 3, 7] {
+            let parts = partition(&m, threads);
+            assert_eq!(parts.len(), threads);
+            let mut par = vec![[1.0; 6]; m.nodes.len()];
+            forces_in_parts(&m, &st, &parts, &mut par);
+            assert!(
+                serial == par,
+                "{threads} parts differ from the serial forces"
+            );
+        }
+        assert!(serial.iter().flatten().any(|f| f.abs() > 1.0));
     }
 
     /// Requirement: the assembled tangent (rigid-link slaves eliminated) is the derivative

@@ -1,5 +1,5 @@
-//! Sparse symmetric factorisation (faer): the AMD ordering and the supernodal symbolic
-//! factorisation are computed once for a pattern; numeric LDLᵀ factorisations then reuse it
+//! Sparse symmetric factorisation (faer): the AMD ordering and the symbolic factorisation
+//! (simplicial or supernodal, as the factor's density asks) are computed once for a pattern; numeric LDLᵀ factorisations then reuse it
 //! as often as the values change. Faer's sparse LDLᵀ does not pivot, so a zero (or
 //! vanishing) pivot means a singular matrix: it is reported with the equation it belongs to,
 //! and the count of negative pivots is the matrix inertia (Sturm count) used by modal
@@ -15,6 +15,8 @@ use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
+use crate::error::Error;
+
 /// Why a factorisation failed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FactorError {
@@ -29,8 +31,8 @@ pub enum FactorError {
 /// A reusable sparse LDLᵀ factorisation of matrices with one fixed pattern.
 pub struct Factor {
     n: usize,
-    pattern: SymbolicSparseColMat<usize>,
-    symbolic: SymbolicCholesky<usize>,
+    pattern: SymbolicSparseColMat<u32>,
+    symbolic: SymbolicCholesky<u32>,
     l_values: Vec<f64>,
     mem: MemBuffer,
     /// Number of right-hand sides the workspace `mem` can solve at once.
@@ -50,12 +52,27 @@ pub struct Factor {
 }
 
 impl Factor {
-    /// Analyse the upper-triangular CSC pattern (`col_ptr`, `row_idx`) once.
-    pub fn new(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> Self {
+    /// Analyse the upper-triangular CSC pattern (`col_ptr`, `row_idx`) once. Fails only
+    /// for a system beyond the solver's 32-bit indices (more than 4·10⁹ entries in the
+    /// factor: far more memory than a model of this program needs).
+    pub fn new(n: usize, col_ptr: &[usize], row_idx: &[usize]) -> crate::Result<Self> {
+        let too_large = || {
+            Error::input(format!(
+                "the system of {n} equations is too large for the sparse solver (32-bit indices)"
+            ))
+        };
+        let index = |v: &[usize]| -> crate::Result<Vec<u32>> {
+            v.iter()
+                .map(|&x| u32::try_from(x).map_err(|_| too_large()))
+                .collect()
+        };
         let pattern =
-            SymbolicSparseColMat::new_checked(n, n, col_ptr.to_vec(), None, row_idx.to_vec());
+            SymbolicSparseColMat::new_checked(n, n, index(col_ptr)?, None, index(row_idx)?);
+        // Supernodes only where the factor is dense enough for their blocks to pay (faer's
+        // flop-ratio threshold): a bridge's factor is a thin band of small fronts, whose
+        // one-vector solves — a time step's work — run twice as fast column by column.
         let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            supernodal_flop_ratio_threshold: SupernodalThreshold::AUTO,
             ..Default::default()
         };
         let symbolic = factorize_symbolic_cholesky(
@@ -64,16 +81,16 @@ impl Factor {
             SymmetricOrdering::Amd,
             params,
         )
-        .expect("symbolic factorisation of a valid pattern");
+        .map_err(|_| too_large())?;
         let perm_fwd = match symbolic.perm() {
-            Some(p) => p.arrays().0.to_vec(),
+            Some(p) => p.arrays().0.iter().map(|&x| x as usize).collect(),
             None => (0..n).collect(),
         };
         let req = symbolic
             .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let l_values = vec![0.0; symbolic.len_val()];
-        Factor {
+        Ok(Factor {
             n,
             pattern,
             symbolic,
@@ -85,7 +102,7 @@ impl Factor {
             negative_pivots: 0,
             most_negative: None,
             smallest_pivot: f64::INFINITY,
-        }
+        })
     }
 
     /// Factorise the matrix with upper-triangle `values` (in the pattern's order). A pivot
@@ -115,17 +132,26 @@ impl Factor {
         );
         self.factorizations += 1;
         if let Err(faer::linalg::cholesky::ldlt::factor::LdltError::ZeroPivot { index }) = res {
+            // faer counts the failed pivot from 1 in a simplicial factor, from 0 in a
+            // supernodal one
+            let k = match self.symbolic.raw() {
+                SymbolicCholeskyRaw::Simplicial(_) => index - 1,
+                SymbolicCholeskyRaw::Supernodal(_) => index,
+            };
             return Err(FactorError::Singular {
-                eq: self.perm_fwd[index],
+                eq: self.perm_fwd[k],
             });
         }
         // Scan the pivots: a pivot tiny against the original diagonal is a singularity the
         // factorisation went through in floating point; count the negative ones.
         let diag = |q: usize| -> f64 {
-            let (s, e) = (self.pattern.col_ptr()[q], self.pattern.col_ptr()[q + 1]);
+            let (s, e) = (
+                self.pattern.col_ptr()[q] as usize,
+                self.pattern.col_ptr()[q + 1] as usize,
+            );
             let rows = &self.pattern.row_idx()[s..e];
             match rows.last() {
-                Some(&r) if r == q => values[e - 1].abs(),
+                Some(&r) if r as usize == q => values[e - 1].abs(),
                 _ => 0.0,
             }
         };
@@ -169,18 +195,18 @@ impl Factor {
                 let vptr = s.col_ptr_for_val();
                 let rptr = s.col_ptr_for_row_idx();
                 for sn in 0..s.n_supernodes() {
-                    let ncols = end[sn] - begin[sn];
-                    let nrows = ncols + (rptr[sn + 1] - rptr[sn]);
-                    let base = vptr[sn];
+                    let ncols = (end[sn] - begin[sn]) as usize;
+                    let nrows = ncols + (rptr[sn + 1] - rptr[sn]) as usize;
+                    let base = vptr[sn] as usize;
                     for j in 0..ncols {
-                        f(begin[sn] + j, self.l_values[base + j * nrows + j]);
+                        f(begin[sn] as usize + j, self.l_values[base + j * nrows + j]);
                     }
                 }
             }
             SymbolicCholeskyRaw::Simplicial(s) => {
                 let cp = s.col_ptr();
                 for (j, &p) in cp.iter().take(self.n).enumerate() {
-                    f(j, self.l_values[p]);
+                    f(j, self.l_values[p as usize]);
                 }
             }
         }
@@ -241,7 +267,7 @@ mod tests {
     fn solves_and_counts_inertia() {
         let n = 50;
         let (cp, ri, v) = tridiag(n, 2.0);
-        let mut f = Factor::new(n, &cp, &ri);
+        let mut f = Factor::new(n, &cp, &ri).unwrap();
         f.factorize(&v).unwrap();
         assert_eq!(f.negative_pivots, 0);
         // x = 1 everywhere gives b = [1, 0, ..., 0, 1].
@@ -265,6 +291,51 @@ mod tests {
         assert_eq!(f.negative_pivots, expect);
     }
 
+    /// Requirement: a dense factor takes the supernodal path, which solves and counts the
+    /// inertia as the simplicial one does: `A = I + c·11ᵀ − s·I` has the eigenvalue
+    /// `1 − s + n c` once and `1 − s` n − 1 times.
+    #[test]
+    fn dense_factor_is_supernodal_and_counts_inertia() {
+        let n = 300;
+        const C: f64 = 0.0123;
+        let (mut cp, mut ri) = (vec![0], vec![]);
+        for j in 0..n {
+            ri.extend(0..=j);
+            cp.push(ri.len());
+        }
+        let values = |s: f64| -> Vec<f64> {
+            let mut v = vec![];
+            for j in 0..n {
+                for i in 0..=j {
+                    v.push(C + if i == j { 1.0 - s } else { 0.0 });
+                }
+            }
+            v
+        };
+        let mut f = Factor::new(n, &cp, &ri).unwrap();
+        assert!(matches!(
+            f.symbolic.raw(),
+            SymbolicCholeskyRaw::Supernodal(_)
+        ));
+        f.factorize(&values(0.0)).unwrap();
+        assert_eq!(f.negative_pivots, 0);
+        // A x = 1 has x = 1 / (1 + n c)
+        let mut b = vec![1.0; n];
+        f.solve_in_place(&mut b);
+        for x in &b {
+            assert!((x - 1.0 / (1.0 + C * n as f64)).abs() < 1e-12);
+        }
+        // s = 1.5: 1 − s < 0 (n − 1 times), 1 − s + n c = 3.19 > 0; no leading minor
+        // is singular (k c never equals 1/2)
+        f.factorize(&values(1.5)).unwrap();
+        assert_eq!(f.negative_pivots, n - 1);
+        // s = 1: rank one, singular from the second pivot on
+        assert!(matches!(
+            f.factorize(&values(1.0)),
+            Err(FactorError::Singular { eq }) if eq < n
+        ));
+    }
+
     /// Requirement: a singular matrix is reported at the equation that lost its pivot.
     #[test]
     fn reports_singular_equation() {
@@ -273,7 +344,7 @@ mod tests {
         let cp = vec![0, 1, 3, 4, 6];
         let ri = vec![0, 0, 1, 2, 1, 3];
         let v = vec![2.0, -1.0, 2.0, 0.0, -1.0, 2.0];
-        let mut f = Factor::new(n, &cp, &ri);
+        let mut f = Factor::new(n, &cp, &ri).unwrap();
         assert_eq!(f.factorize(&v), Err(FactorError::Singular { eq: 2 }));
     }
 }

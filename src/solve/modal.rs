@@ -434,8 +434,8 @@ pub fn modes(model: &Model, state: &State, opts: &ModalOptions) -> Result<Modes>
     }
     let mut report = slicing::SliceReport::default();
     let mut pencil = Pencil::new(&k, &m, &mass, &asm.col_ptr, &asm.row_idx);
-    let mut f_shift = Factor::new(n, &asm.col_ptr, &asm.row_idx);
-    let mut f_count = Factor::new(n, &asm.col_ptr, &asm.row_idx);
+    let mut f_shift = Factor::new(n, &asm.col_ptr, &asm.row_idx)?;
+    let mut f_count = Factor::new(n, &asm.col_ptr, &asm.row_idx)?;
     // Stability: K_T itself must be positive definite.
     report.factorizations += 1;
     f_shift.factorize(&k).map_err(|e| singular(&asm.dofs, e))?;

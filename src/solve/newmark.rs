@@ -596,7 +596,7 @@ impl<'m> Newmark<'m> {
         }
         let mut state = start.clone();
         state.extend_to(model);
-        let factor = Factor::new(neq, &asm.col_ptr, &asm.row_idx);
+        let factor = Factor::new(neq, &asm.col_ptr, &asm.row_idx)?;
         let moving = opts
             .moving
             .as_ref()

@@ -274,7 +274,7 @@ impl<'m> StaticSolver<'m> {
                 "statics: the model has no free degree of freedom (add nodes and elements, or free some supports)",
             ));
         }
-        let factor = Factor::new(asm.neq(), &asm.col_ptr, &asm.row_idx);
+        let factor = Factor::new(asm.neq(), &asm.col_ptr, &asm.row_idx)?;
         let n = model.nodes.len();
         let neq = asm.neq();
         Ok(StaticSolver {

@@ -485,8 +485,8 @@ mod tests {
         let (cp, ri, kv, mv) = diagonal(&k, &m);
         let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
         let mut pencil = Pencil::new(&kv, &mv, &mass, &cp, &ri);
-        let mut f1 = Factor::new(n, &cp, &ri);
-        let mut f2 = Factor::new(n, &cp, &ri);
+        let mut f1 = Factor::new(n, &cp, &ri).unwrap();
+        let mut f2 = Factor::new(n, &cp, &ri).unwrap();
         let opts = SliceOptions {
             lambda_lo: 0.0,
             count_lo: 0,
@@ -532,8 +532,8 @@ mod tests {
         let (cp, ri, kv, mv) = diagonal(&k, &m);
         let mass = SymCsc::from_upper(n, &cp, &ri, &mv);
         let mut pencil = Pencil::new(&kv, &mv, &mass, &cp, &ri);
-        let mut f1 = Factor::new(n, &cp, &ri);
-        let mut f2 = Factor::new(n, &cp, &ri);
+        let mut f1 = Factor::new(n, &cp, &ri).unwrap();
+        let mut f2 = Factor::new(n, &cp, &ri).unwrap();
         let opts = SliceOptions {
             lambda_lo: 0.0,
             count_lo: 0,
@@ -582,7 +582,7 @@ mod tests {
         let (kv, mv) = (vec![2.0, c, 1.0], vec![0.0, 0.0, m2]);
         let mass = SymCsc::from_upper(2, &cp, &ri, &mv);
         let mut pencil = Pencil::new(&kv, &mv, &mass, &cp, &ri);
-        let mut f = Factor::new(2, &cp, &ri);
+        let mut f = Factor::new(2, &cp, &ri).unwrap();
         let mut report = SliceReport::default();
         let (s, count) = pencil.factor_at(&mut f, sigma, &mut report).unwrap();
         // The one finite eigenvalue: det(K − λM) = 2(1 − λm) − c² = 0.
