@@ -12,7 +12,7 @@
 //!
 //! * **coupled**: the loop of `analysis::passage::passage` (`TrainOnRails::new`, `rest`,
 //!   `Newmark::with_load`, `Newmark::step_coupled`), worn wheels on CHN60 rails, the
-//!   default coupling tolerances of `m.passage` (tol_wheel 1e-4, tol_rail 1e-7 m).
+//!   default coupling tolerances of `m.passage` (tol_wheel 1e-3, tol_rail 1e-6 m).
 //! * **plain**: `Newmark::step` with the train's static axle loads as a `MovingLoad` on the
 //!   left rail (one path, so each axle's full load), from the static equilibrium under
 //!   those loads at t = 0 on the same self-weight state. (Starting it from the coupled
@@ -31,7 +31,7 @@
 //! cargo bench --bench coupled                    # 300 timed steps, smooth rails
 //! cargo bench --bench coupled -- 100             # fewer timed steps
 //! cargo bench --bench coupled -- 300 fra5        # and a line with FRA class 5 irregularity
-//! cargo bench --bench coupled -- tol_wheel=1e-3 tol_rail=1e-7   # other coupling tolerances
+//! cargo bench --bench coupled -- tol_wheel=1e-4 tol_rail=1e-7   # other coupling tolerances
 //! cargo bench --bench coupled -- 20 trace        # print the coupling iterations of the last steps
 //! cargo bench --bench coupled -- 100 damp_all    # Rayleigh damping on the track too (on: "all")
 //! cargo bench --bench coupled -- 100 alpha=-0.05 # HHT-α instead of average acceleration
@@ -440,7 +440,7 @@ fn main() {
         contacts: &contacts,
         selfweight: &selfweight,
         front0,
-        tol: (arg("tol_wheel", 1e-4), arg("tol_rail", 1e-7)),
+        tol: (arg("tol_wheel", 1e-3), arg("tol_rail", 1e-6)),
         trace: flag("trace"),
     };
     let dofs = Assembler::new(&model).unwrap().neq();

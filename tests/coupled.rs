@@ -199,11 +199,11 @@ fn halving_the_step_changes_the_peaks_by_less_than_one_percent() {
     assert!((p1 / p2 - 1.0).abs() < 0.01);
 }
 
-/// Requirement: the default coupling tolerances (tol_wheel 1e-4, tol_rail 1e-7 m) give the
-/// converged answer: against tolerances ten (force) and a hundred (rail motion) times
+/// Requirement: the default coupling tolerances (tol_wheel 1e-3, tol_rail 1e-6 m) give the
+/// converged answer: against tolerances a hundred (force) and a thousand (rail motion) times
 /// tighter (1e-5 × P is about the vehicles' own Newton floor), on an irregular track
 /// (German low-interference spectrum), the peak deck acceleration, midspan deflection and
-/// wheel force differ by less than 0.1 %; and the defaults take fewer than 4 coupling
+/// wheel force differ by less than 0.1 %; and the defaults take fewer than 3.5 coupling
 /// iterations a step.
 #[test]
 fn default_coupling_tolerances_give_the_converged_answer() {
@@ -254,13 +254,12 @@ fn default_coupling_tolerances_give_the_converged_answer() {
     for key in ["stalled_default", "stalled_tight"] {
         assert_eq!(r[key].as_int().unwrap(), 0, "{key}");
     }
-    // The iteration count is pinned (deterministic, unlike a time): 4.06 per step with the
+    // The iteration count is pinned (deterministic, unlike a time): 3.28 per step with the
     // diagonal model under IQN-ILS, with Rayleigh damping on the structure only (the pads
-    // and ballast keep their own dashpots, so the rail rings a little longer than under
-    // damping on everything, which gives 3.76). An update that loses its per-wheel model
-    // shows here first.
+    // and ballast keep their own dashpots). An update that loses its per-wheel model shows
+    // here first.
     let it = num(&r, "it_default");
-    assert!(it < 4.2, "{it:.2} coupling iterations per step");
+    assert!(it < 3.5, "{it:.2} coupling iterations per step");
 }
 
 /// Requirement: a step that will not converge stops the passage with the time, the bridge
@@ -308,15 +307,16 @@ fn passage_errors_name_the_step_the_wheel_and_the_option() {
 
 /// Requirement: a passage that stops keeps, and returns, what it computed up to the stop:
 /// the bridge's and the train's records of every converged step, its statistics and where
-/// and why it stopped. (With `max_iter: 3` and no step cuts, step 4 of this passage cannot
-/// converge; records every 2 steps, so the last converged state, step 3, is added at the
-/// stop.)
+/// and why it stopped. (With `max_iter: 3`, no step cuts and coupling tolerances ten
+/// times tighter than the defaults, step 4 of this passage cannot converge; records every
+/// 2 steps, so the last converged state, step 3, is added at the stop.)
 #[test]
 fn a_passage_that_stops_returns_what_it_computed() {
     let r = eval(
         r#"let b = bridge(); let tr = train([lib::hs_car()]);
            let mid = b.d[15];
            let p = b.m.passage(tr, #{ track: b.t, speed: 50.0, max_iter: 3, max_cuts: 0,
+                                      tol_wheel: 1e-4, tol_rail: 1e-7,
                                       record: #{ nodes: [mid] }, record_dt: 0.002 });
            let s = p.stopped();
            #{ step: s.step, steps: s.steps, time: s.time, reason: s.reason, message: s.message,
