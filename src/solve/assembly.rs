@@ -521,13 +521,18 @@ impl Assembler {
     }
 
     /// `ya = A xa` and `yb = B xb` for two symmetric matrices of this pattern (upper
-    /// triangles) in one pass over the pattern: the mass and damping products of a
-    /// transient residual, which would otherwise read the pattern twice.
+    /// triangles): the mass and damping products of a transient residual. On a large
+    /// system with threads to spare the two run side by side; otherwise in one pass over
+    /// the pattern, which would otherwise be read twice.
     pub fn sym_mul_pair(
         &self,
         (a, xa, ya): (&[f64], &[f64], &mut [f64]),
         (b, xb, yb): (&[f64], &[f64], &mut [f64]),
     ) {
+        if !self.parts.is_empty() {
+            rayon::join(|| self.sym_mul(a, xa, ya), || self.sym_mul(b, xb, yb));
+            return;
+        }
         ya.fill(0.0);
         yb.fill(0.0);
         for j in 0..self.neq() {

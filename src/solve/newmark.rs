@@ -1081,10 +1081,13 @@ impl<'m> Newmark<'m> {
         copy_state(&mut self.committed, &ts.state);
         self.vel0.copy_from_slice(&ts.vel);
         self.acc0.copy_from_slice(&ts.acc);
-        // g is that of the converged iterate (the last residual evaluated).
-        self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
-        for q in 0..self.hist.len() {
-            self.hist[q] = self.work[q] - self.g[q];
+        // g is that of the converged iterate (the last residual evaluated); without HHT
+        // the term is not used
+        if self.opts.alpha != 0.0 {
+            self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
+            for q in 0..self.hist.len() {
+                self.hist[q] = self.work[q] - self.g[q];
+            }
         }
         ts.time = t1;
     }
