@@ -714,6 +714,21 @@ pub fn passage(
     opts: &PassageOptions,
     record: &RecordSpec,
 ) -> Result<Passage> {
+    // On a thread of the pool, the run's parallel parts (the vehicles, the element forces,
+    // the mass and damping products) start at once on the other threads instead of each
+    // waking the pool from outside, which costs as much as a good part of the work it
+    // hands over (a DRCB passage step: 36 ms from outside, 29 ms on the pool).
+    rayon::scope(|_| passage_on_pool(model, start, rails, train, opts, record))
+}
+
+fn passage_on_pool(
+    model: &Model,
+    start: &State,
+    rails: &Rails,
+    train: &Train,
+    opts: &PassageOptions,
+    record: &RecordSpec,
+) -> Result<Passage> {
     let wall = Instant::now();
     let v = opts.speed;
     if !(v >= 0.0 && v.is_finite()) {

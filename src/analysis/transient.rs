@@ -19,6 +19,16 @@ pub fn transient(
     opts: &TransientOptions,
     record: &RecordSpec,
 ) -> Result<History> {
+    // on a thread of the pool, as a passage (see there)
+    rayon::scope(|_| transient_on_pool(model, start, opts, record))
+}
+
+fn transient_on_pool(
+    model: &Model,
+    start: &State,
+    opts: &TransientOptions,
+    record: &RecordSpec,
+) -> Result<History> {
     let wall = Instant::now();
     let (mut nm, mut ts) = Newmark::new(model, start, opts)?;
     let steps = opts.steps();
