@@ -683,7 +683,8 @@ fn checkpoint_and_resume_give_the_same_run() {
 
 /// Requirement: the history handle reads back what was recorded — times, node series,
 /// cable segment tensions — the envelopes cover every node, the CSV file is complete only
-/// under its final name, `save_csv` copies it, and unrecorded items are refused by name.
+/// under its final name, `save_csv` copies it, unrecorded items are refused by name, and
+/// the file is parsed once for all the series read from it.
 #[test]
 fn history_reads_back_records_and_envelopes() {
     let (md, deck) = small_cable_stayed();
@@ -759,6 +760,12 @@ fn history_reads_back_records_and_envelopes() {
     assert!(e.contains("cable 0 was not recorded"), "{e}");
     let e = h.tension(1, 4).unwrap_err().to_string();
     assert!(e.contains("cable 1 has 4 segments"), "{e}");
+    // the file is parsed once, at the first series asked for (a report reads dozens of
+    // series of a long run): the records stay readable from memory
+    let vel = h.vel(mid, 2).unwrap();
+    std::fs::remove_file(&file).unwrap();
+    assert_eq!(h.vel(mid, 2).unwrap(), vel);
+    assert_eq!(h.tension(1, 2).unwrap(), tension);
     std::fs::remove_dir_all(&dir).ok();
 }
 

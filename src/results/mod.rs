@@ -303,6 +303,7 @@ impl Recorder {
             last,
             warnings: Vec::new(),
             stopped: None,
+            columns: std::sync::OnceLock::new(),
         })
     }
 }
@@ -366,7 +367,15 @@ pub struct History {
     last: TransientState,
     warnings: Vec<String>,
     stopped: Option<Stop>,
+    /// The records by column, read from the file at the first series asked for (when the
+    /// file is small enough to hold: [`CACHE_MAX_BYTES`]), so that a report reading many
+    /// series of a long run parses the file once, not once a series.
+    columns: std::sync::OnceLock<Option<std::sync::Arc<Vec<Vec<f64>>>>>,
 }
+
+/// Record files up to this size are read into memory whole at the first series asked for
+/// (about half as many bytes of numbers); larger ones are read a column at a time.
+const CACHE_MAX_BYTES: u64 = 1 << 29;
 
 impl History {
     /// The CSV file holding the records.
@@ -532,30 +541,87 @@ impl History {
         std::fs::rename(&tmp, path).map_err(io)
     }
 
-    /// Read column `k` of the records.
+    /// Read column `k` of the records: from the cache once the file has been read whole,
+    /// else from the file.
     fn column(&self, k: usize) -> Result<Vec<f64>> {
+        let cached = match self.columns.get() {
+            Some(c) => c.clone(),
+            None => {
+                let small = std::fs::metadata(&self.file).is_ok_and(|m| m.len() <= CACHE_MAX_BYTES);
+                if small {
+                    let all = self.read_columns(None)?;
+                    self.columns
+                        .get_or_init(|| Some(std::sync::Arc::new(all)))
+                        .clone()
+                } else {
+                    None
+                }
+            }
+        };
+        match cached {
+            Some(c) => c
+                .get(k)
+                .cloned()
+                .ok_or_else(|| Error::input(format!("{}: no column {k}", self.file.display()))),
+            None => Ok(self.read_columns(Some(k))?.pop().unwrap_or_default()),
+        }
+    }
+
+    /// Parse the record file: every column (`only: None`), or column `k` alone.
+    fn read_columns(&self, only: Option<usize>) -> Result<Vec<Vec<f64>>> {
         let io = |source| Error::Io {
             path: self.file.display().to_string(),
             source,
         };
         let f = std::fs::File::open(&self.file).map_err(io)?;
-        let mut out = Vec::new();
+        let mut out: Vec<Vec<f64>> = Vec::new();
         for (i, line) in BufReader::new(f).lines().enumerate().skip(1) {
             let line = line.map_err(io)?;
-            let field = line.split(',').nth(k).ok_or_else(|| {
+            let number = |field: &str| {
+                field.parse::<f64>().map_err(|_| {
+                    Error::input(format!(
+                        "{}: line {}: '{field}' is not a number",
+                        self.file.display(),
+                        i + 1
+                    ))
+                })
+            };
+            let short = |k: usize| {
                 Error::input(format!(
                     "{}: line {} has no column {k}",
                     self.file.display(),
                     i + 1
                 ))
-            })?;
-            out.push(field.parse::<f64>().map_err(|_| {
-                Error::input(format!(
-                    "{}: line {}: '{field}' is not a number",
-                    self.file.display(),
-                    i + 1
-                ))
-            })?);
+            };
+            match only {
+                Some(k) => {
+                    let field = line.split(',').nth(k).ok_or_else(|| short(k))?;
+                    if out.is_empty() {
+                        out.push(Vec::new());
+                    }
+                    out[0].push(number(field)?);
+                }
+                None => {
+                    let mut n = 0;
+                    for (c, field) in line.split(',').enumerate() {
+                        if out.len() <= c {
+                            if i > 1 {
+                                return Err(Error::input(format!(
+                                    "{}: line {} has more columns than the first record",
+                                    self.file.display(),
+                                    i + 1
+                                )));
+                            }
+                            out.push(Vec::new());
+                        }
+                        out[c].push(number(field)?);
+                        n += 1;
+                    }
+                    if n < out.len() {
+                        return Err(short(n));
+                    }
+                }
+            }
         }
         Ok(out)
     }
