@@ -144,3 +144,36 @@ fn the_repl_keeps_its_scope_and_reports_errors_with_a_caret() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Requirement: off a terminal (a batch job's log) a long run still shows how far it is:
+/// a progress line at the interval `STAYRAIL_PROGRESS_SECONDS` asks for (0: every step).
+#[test]
+fn a_batch_run_logs_its_progress() {
+    let dir = scratch("progress");
+    std::fs::write(
+        dir.join("sdof.rhai"),
+        r#"let m = model();
+let a = m.node(0, 0, 0);
+let b = m.node(0, 0, 1);
+m.fix(a, "all");
+m.mass(b, 1000.0);
+m.spring(a, b, #{ kx: 4e5, ky: 4e5, kz: 4e5 });
+m.fix(b, "x y");
+let h = m.transient(#{ dt: 0.01, duration: 0.05 });
+"#,
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+        .args(["run", "sdof.rhai"])
+        .current_dir(&dir)
+        .env("STAYRAIL_PROGRESS_SECONDS", "0")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("t = ")).collect();
+    assert_eq!(lines.len(), 5, "{err}");
+    assert!(lines[4].starts_with("t = 0.050 / 0.050 s"), "{err}");
+    assert!(!err.contains('\r'), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -816,7 +816,7 @@ fn passage_on_pool(
             trec.record(&coupling.train, ts.time, front0 + v * ts.time);
             recorded = ts.time;
         }
-        progress.update(ts.step, ts.time);
+        progress.update(ts.step, ts.time, Some(coupling.coupling));
     }
     // the last converged state, if the stop fell between records
     if stop.is_some() && ts.time > recorded {

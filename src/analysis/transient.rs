@@ -57,7 +57,7 @@ fn transient_on_pool(
         }
         rec.record(&nm.asm, &ts)?;
         recorded = ts.time;
-        progress.update(ts.step, ts.time);
+        progress.update(ts.step, ts.time, None);
     }
     // sub-steps committed before the failure
     if stop.is_some() && ts.time > recorded {

@@ -627,10 +627,17 @@ impl History {
     }
 }
 
-/// Progress of a long run on stderr: a line redrawn with `\r` (simulated time, steps/s,
-/// expected finish) on a terminal; one line per stage otherwise.
+/// Seconds between progress lines when stderr is not a terminal (the environment variable
+/// `STAYRAIL_PROGRESS_SECONDS` sets another).
+pub const BATCH_INTERVAL: f64 = 10.0;
+
+/// Progress of a long run on stderr (simulated time, steps/s, expected finish, and a
+/// passage's coupling iterations): a line redrawn with `\r` on a terminal; off one, a line
+/// every [`BATCH_INTERVAL`] s, so that a batch job's log shows how far it is.
 pub struct Progress {
     enabled: bool,
+    /// Seconds between lines off a terminal.
+    every: f64,
     tty: bool,
     total: usize,
     dt: f64,
@@ -643,8 +650,15 @@ impl Progress {
     /// A progress display for `total` steps of `dt`; silent unless `enabled`.
     pub fn new(enabled: bool, total: usize, dt: f64) -> Self {
         let now = Instant::now();
+        // a batch job may ask for its own interval
+        let every = std::env::var("STAYRAIL_PROGRESS_SECONDS")
+            .ok()
+            .and_then(|v| v.parse::<f64>().ok())
+            .filter(|v| *v >= 0.0)
+            .unwrap_or(BATCH_INTERVAL);
         Progress {
             enabled,
+            every,
             tty: std::io::stderr().is_terminal(),
             total,
             dt,
@@ -661,13 +675,18 @@ impl Progress {
         }
     }
 
-    /// Redraw the progress line (at most five times a second; terminals only).
-    pub fn update(&mut self, step: usize, time: f64) {
-        if !(self.enabled && self.tty) {
+    /// Show how far the run is: on a terminal a line redrawn at most five times a
+    /// second, off one (a batch job's log) a new line every [`BATCH_INTERVAL`] seconds
+    /// (or `STAYRAIL_PROGRESS_SECONDS`).
+    /// `coupling` is the coupling iterations done so far, for a passage.
+    pub fn update(&mut self, step: usize, time: f64, coupling: Option<usize>) {
+        if !self.enabled {
             return;
         }
         let now = Instant::now();
-        if now.duration_since(self.last).as_secs_f64() < 0.2 && step < self.total {
+        let every = if self.tty { 0.2 } else { self.every };
+        let last_step = step >= self.total;
+        if now.duration_since(self.last).as_secs_f64() < every && !(self.tty && last_step) {
             return;
         }
         self.last = now;
@@ -675,14 +694,22 @@ impl Progress {
         let rate = step as f64 / el;
         let eta = (self.total.saturating_sub(step)) as f64 / rate.max(1e-9);
         let eta = eta.round() as u64;
+        let (lead, tail) = if self.tty { ("\r", "   ") } else { ("", "\n") };
         eprint!(
-            "\rtransient: t = {time:.3} / {:.3} s  {rate:.0} steps/s  finish in {}:{:02}:{:02}   ",
+            "{lead}t = {time:.3} / {:.3} s  {rate:.0} steps/s  finish in {}:{:02}:{:02}",
             self.total as f64 * self.dt,
             eta / 3600,
             eta / 60 % 60,
-            eta % 60
+            eta % 60,
         );
-        self.drawn = true;
+        if let Some(c) = coupling {
+            eprint!(
+                "  {:.2} coupling iterations/step",
+                c as f64 / step.max(1) as f64
+            );
+        }
+        eprint!("{tail}");
+        self.drawn = self.tty;
     }
 
     /// Erase the progress line.
