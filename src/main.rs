@@ -23,6 +23,10 @@ enum Command {
         /// Folder for every file the script writes (plots, CSV, JSON).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// A script argument, read in the script with `arg("key", default)`; repeat for
+        /// more (e.g. --set speed=120 --set cables=oecs).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Print the reference of every script function and stdlib module function.
     Doc,
@@ -31,13 +35,15 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Some(Command::Run { file, out }) => match stayrail::script::run::run_file(&file, &out) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("{e}");
-                ExitCode::FAILURE
+        Some(Command::Run { file, out, set }) => {
+            match stayrail::script::run::run_file(&file, &out, &set) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("{e}");
+                    ExitCode::FAILURE
+                }
             }
-        },
+        }
         Some(Command::Doc) => {
             let (_, docs) =
                 stayrail::script::create_engine(stayrail::script::ScriptEnv::new("out", None));

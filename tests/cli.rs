@@ -177,3 +177,52 @@ let h = m.transient(#{ dt: 0.01, duration: 0.05 });
     assert!(!err.contains('\r'), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Requirement: `--set key=value` reaches the script's `arg(key, default)` with the
+/// default's type; a value of the wrong type and a missing required argument are errors
+/// naming the key; a `--set` the script never reads is warned about.
+#[test]
+fn script_arguments_reach_the_script() {
+    let dir = scratch("args");
+    std::fs::write(
+        dir.join("a.rhai"),
+        "let v = arg(\"speed\", 80.0);\nlet k = arg(\"cables\", \"mecs\");\nprint(`${v + 1.0} ${k}`);\n",
+    )
+    .unwrap();
+    let out = stayrail(
+        &dir,
+        &[
+            "run",
+            "a.rhai",
+            "--set",
+            "speed=120",
+            "--set",
+            "cables=oecs",
+        ],
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "121.0 oecs\n");
+    assert_eq!(text(&out.stderr), "");
+    let out = stayrail(&dir, &["run", "a.rhai"], "");
+    assert_eq!(text(&out.stdout), "81.0 mecs\n");
+    let out = stayrail(&dir, &["run", "a.rhai", "--set", "sped=120"], "");
+    assert!(out.status.success());
+    assert_eq!(
+        text(&out.stderr),
+        "warning: the script never read --set sped (arg(\"key\", default) reads one)\n"
+    );
+    let out = stayrail(&dir, &["run", "a.rhai", "--set", "speed=fast"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "a.rhai:1:9: arg: --set speed=fast is not a number (the script's default for 'speed' is 80.0)\n"
+    );
+    std::fs::write(dir.join("b.rhai"), "let n = arg(\"case\");\n").unwrap();
+    let out = stayrail(&dir, &["run", "b.rhai"], "");
+    assert_eq!(
+        text(&out.stderr),
+        "b.rhai:1:9: arg: the script needs --set case=VALUE\n"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

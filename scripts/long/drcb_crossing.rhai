@@ -1,15 +1,15 @@
 // The whole crossing of the DRCB (Zhu et al. 2019) by SS4 + 30 C80 at 120 km/h on FRA
 // class 5, from the train standing on the approach to its last axle off the bridge, for
-// one cable model (`kind` below: "mecs" or "oecs"): the deck's accelerations and
+// one cable model (MECS unless `--set cables=oecs`): the deck's accelerations and
 // deflections against the code limits and the paper, the central tower's top, the
 // longest stay's and a stabilising cable's tension ranges, the train's safety peaks, and
 // the run's cost. About half an hour for MECS on a 2-core machine.
 //
-//   cargo run --release -- run scripts/long/drcb_crossing.rhai --out out/crossing
+//   cargo run --release -- run scripts/long/drcb_crossing.rhai --out out/crossing [--set cables=oecs]
 import "bridges" as bridges;
 import "vehicles" as lib;
 
-let kind = "mecs";
+let kind = arg("cables", "mecs");
 let cars = [lib::ss4_half(), lib::ss4_half()];
 for i in 0..30 { cars.push(lib::c80()); }
 let tr = train(cars);

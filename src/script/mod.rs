@@ -5,6 +5,7 @@
 //! next to the registration, so that `help("name")`, `stayrail doc` and the test that runs
 //! every example all read the same list.
 
+pub mod args;
 pub mod modal_api;
 pub mod model_api;
 pub mod opts;
@@ -48,6 +49,8 @@ pub struct ScriptEnv {
     pub out_dir: PathBuf,
     /// The folder of the script being run (modules next to it are found first).
     pub script_dir: Option<PathBuf>,
+    /// The command line's `--set key=value` arguments (`arg(key, default)`).
+    pub args: Arc<args::ScriptArgs>,
 }
 
 impl ScriptEnv {
@@ -56,7 +59,14 @@ impl ScriptEnv {
         ScriptEnv {
             out_dir: out_dir.into(),
             script_dir,
+            args: Arc::default(),
         }
+    }
+
+    /// The same environment with the script arguments `args`.
+    pub fn with_args(mut self, args: args::ScriptArgs) -> Self {
+        self.args = Arc::new(args);
+        self
     }
 }
 
@@ -191,6 +201,7 @@ fn register_all(api: &mut Api) {
     plot_api::register(api);
     railway::register(api);
     passage_api::register(api);
+    args::register(api);
 }
 
 /// `help()` and `help(name)`, reading the recorded documentation.

@@ -92,14 +92,26 @@ pub fn module_file(env: &ScriptEnv, name: &str) -> Option<PathBuf> {
         .find(|f| f.is_file())
 }
 
-/// Run the script at `path` with output under `out_dir`.
-pub fn run_file(path: &Path, out_dir: &Path) -> Result<(), ScriptError> {
+/// Run the script at `path` with output under `out_dir` and the script arguments `set`
+/// (`key=value`); a `--set` the script never read is warned about at the end.
+pub fn run_file(path: &Path, out_dir: &Path, set: &[String]) -> Result<(), ScriptError> {
     let name = path.display().to_string();
+    let args = super::args::ScriptArgs::parse(set).map_err(|e| ScriptError {
+        message: e.to_string(),
+    })?;
     let src = std::fs::read_to_string(path).map_err(|e| ScriptError {
         message: format!("{name}: {e}"),
     })?;
-    let env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf));
-    run_source(&name, &src, env)
+    let env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf)).with_args(args);
+    let result = run_source(&name, &src, env.clone());
+    let unread = env.args.unread();
+    if !unread.is_empty() {
+        eprintln!(
+            "warning: the script never read --set {} (arg(\"key\", default) reads one)",
+            unread.join(", --set ")
+        );
+    }
+    result
 }
 
 /// Run the script at `path` with output under `out_dir`, collecting what it prints
