@@ -91,3 +91,28 @@ fn node_attached_to_nothing_is_named() {
         "bad.rhai:9:3: singular system: node 2 is free in direction ux (no stiffness holds it); fix it or connect it"
     );
 }
+
+/// Requirement: a run whose records would fill the disk or the memory fails before it
+/// starts (no record file is begun), with the estimate and what to change; a duration of
+/// 10⁷ s no longer aborts on a failed allocation.
+#[test]
+fn runs_too_large_to_record_fail_before_they_start() {
+    let e = error_of(&format!(
+        "{PRELUDE}m.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.transient(#{{ dt: 0.001, duration: 1e7, record: #{{ nodes: [b] }} }});"
+    ));
+    // 10¹⁰ steps and the start, each a record of time and node b's 18 values
+    assert_eq!(
+        e,
+        "bad.rhai:8:3: transient: this run would write about 4180 GB of records (10000000001 records of 19 values) to its CSV file, more than 64 GB: record fewer nodes or cables, less often, or a shorter run"
+    );
+    // 10⁹ m at 20 m/s recorded every 2 ms (the default): 2.5·10¹⁰ records of time, front,
+    // P and Q of 8 wheels and 2 body accelerations, 8 bytes each
+    let e = error_of(
+        r#"import "vehicles" as lib;
+train([lib::c80()]).run(#{ speed: 20.0, distance: 1e9, dt: 0.001 })"#,
+    );
+    assert_eq!(
+        e,
+        "bad.rhai:2:21: run: this run would hold about 4000 GB of train records in memory (25000000001 records of 20 values), more than 8 GB: record less often (record_dt) or a shorter run"
+    );
+}

@@ -771,6 +771,13 @@ fn passage_on_pool(
     let (mut nm, mut ts) = Newmark::with_load(model, &state, &tropts, Some(&extra))?;
     let steps = tropts.steps();
     let every = opts.record_every.max(1);
+    let wheels = NWHEELS * train.vehicles.len();
+    crate::results::check_record_size(
+        "passage",
+        steps / every + 1,
+        Recorder::values_per_record(model, record),
+        TrainRecorder::values_per_record(wheels, train.vehicles.len()),
+    )?;
     let mut rec = Recorder::new(model, record, start)?;
     let mut trec = TrainRecorder::new(
         &coupling.train,

@@ -2,7 +2,7 @@
 //! recorder streaming its records, progress on stderr, and the warnings of the run.
 
 use crate::model::Model;
-use crate::results::{History, Progress, RecordSpec, Recorder, Stop};
+use crate::results::{check_record_size, History, Progress, RecordSpec, Recorder, Stop};
 use crate::solve::newmark::{Newmark, TransientOptions};
 use crate::solve::State;
 use crate::Result;
@@ -32,6 +32,12 @@ fn transient_on_pool(
     let wall = Instant::now();
     let (mut nm, mut ts) = Newmark::new(model, start, opts)?;
     let steps = opts.steps();
+    check_record_size(
+        "transient",
+        steps + 1,
+        Recorder::values_per_record(model, record),
+        0,
+    )?;
     let mut rec = Recorder::new(model, record, start)?;
     let mut progress = Progress::new(opts.progress, steps, opts.dt);
     progress.stage(&format!(

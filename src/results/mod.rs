@@ -164,7 +164,55 @@ pub struct Recorder {
     offset: Vec<[f64; 6]>,
 }
 
+/// Largest record file a run may plan to write.
+const CSV_LIMIT_BYTES: f64 = 64e9;
+/// Largest record a run may plan to hold in memory (a train's histories).
+const MEMORY_LIMIT_BYTES: f64 = 8e9;
+/// Characters a recorded value takes in the CSV file (a full-precision float and its
+/// comma).
+const CSV_BYTES_PER_VALUE: f64 = 22.0;
+
+/// Refuse, before anything is written, a run of `what` whose `records` records would fill
+/// a disk (`csv_values` values each into the CSV file) or the memory (`memory_values`
+/// values each, held until the run ends), with the estimate and what to change.
+pub fn check_record_size(
+    what: &str,
+    records: usize,
+    csv_values: usize,
+    memory_values: usize,
+) -> Result<()> {
+    let gb = |b: f64| b / 1e9;
+    let csv = records as f64 * csv_values as f64 * CSV_BYTES_PER_VALUE;
+    if csv > CSV_LIMIT_BYTES {
+        return Err(Error::input(format!(
+            "{what}: this run would write about {:.0} GB of records ({records} records of {csv_values} values) to its CSV file, more than {:.0} GB: record fewer nodes or cables, less often, or a shorter run",
+            gb(csv),
+            gb(CSV_LIMIT_BYTES)
+        )));
+    }
+    let mem = records as f64 * memory_values as f64 * 8.0;
+    if mem > MEMORY_LIMIT_BYTES {
+        return Err(Error::input(format!(
+            "{what}: this run would hold about {:.0} GB of train records in memory ({records} records of {memory_values} values), more than {:.0} GB: record less often (record_dt) or a shorter run",
+            gb(mem),
+            gb(MEMORY_LIMIT_BYTES)
+        )));
+    }
+    Ok(())
+}
+
 impl Recorder {
+    /// Values of one record of `spec` on `model` (time, 18 per node, one per cable
+    /// segment), for [`check_record_size`]; ids are checked by [`Recorder::new`].
+    pub fn values_per_record(model: &Model, spec: &RecordSpec) -> usize {
+        let segments: usize = spec
+            .cables
+            .iter()
+            .map(|&c| model.stays.get(c).map_or(0, |s| s.elements.len()))
+            .sum();
+        1 + 18 * spec.nodes.len() + segments
+    }
+
     /// Check the request, open the temporary file and write the header; displacements are
     /// measured from `start` or the geometry as built, as `spec.reference` says.
     pub fn new(model: &Model, spec: &RecordSpec, start: &State) -> Result<Self> {

@@ -143,6 +143,12 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
         .map_err(|e| Error::input(format!("run: {e}")))?;
     let steps = (opts.distance / (v * dt)).ceil() as usize;
     let every = ((opts.record_dt / dt).round() as usize).max(1);
+    crate::results::check_record_size(
+        "run",
+        steps / every + 1,
+        0,
+        TrainRecorder::values_per_record(td.wheels(), td.vehicles.len()),
+    )?;
     let mut rec = TrainRecorder::new(&td, steps / every + 1, opts.lead_in / v, dt);
     let mut rails = vec![RailState::default(); td.wheels()];
     let mut xs = vec![0.0; td.axles.len()];
@@ -177,10 +183,19 @@ pub struct TrainRecorder {
     safety: SafetyMonitor,
 }
 
+/// Records a train recorder reserves room for at the start; a longer run's histories grow.
+const RESERVED_RECORDS: usize = 1 << 14;
+
 impl TrainRecorder {
+    /// Values one record holds for `wheels` wheels of `vehicles` vehicles (time, front,
+    /// P and Q of each wheel, two body accelerations of each vehicle).
+    pub fn values_per_record(wheels: usize, vehicles: usize) -> usize {
+        2 + 2 * wheels + 2 * vehicles
+    }
+
     /// Start recording `td` (static wheel loads from its current contacts), with room for
-    /// `nrec` records; ride indices will use the signal after `lead_in_time` s; it is
-    /// stepped every `dt` s.
+    /// `nrec` records (at most [`RESERVED_RECORDS`] reserved); ride indices will use the
+    /// signal after `lead_in_time` s; it is stepped every `dt` s.
     pub fn new(td: &TrainDynamics, nrec: usize, lead_in_time: f64, dt: f64) -> Self {
         let nveh = td.vehicles.len();
         let nw = NWHEELS * nveh;
@@ -190,6 +205,7 @@ impl TrainRecorder {
             .flat_map(|d| d.contacts.iter().map(|c| c.vertical()))
             .collect();
         let safety = SafetyMonitor::new(td, p_static.clone(), SafetyLimits::default(), dt);
+        let nrec = nrec.min(RESERVED_RECORDS);
         TrainRecorder {
             safety,
             res: RunResult {
