@@ -2,17 +2,20 @@
 // Cable-Stayed Bridge (DRCB), MECS against OECS, written up as report.md in the output
 // folder with its figures, the paper's values beside ours.
 //
-//   cargo run --release -- run scripts/case_study/drcb.rhai --out out/drcb
+//   cargo run --release -- run scripts/case_study/drcb.rhai --out out/drcb [--set passage_seconds=0]
 //
 // The self-weight shape, the modes and the cable resonance check take about a minute.
-// The passage of SS4 + 30 C80 at 120 km/h on an FRA class 5 track costs about 0.1 s a
-// step at 86,000 equations, so a whole crossing (about 50,000 steps of 1 ms) takes more
-// than an hour for each cable model; `passage_seconds` below sets how much of it is run
-// (() for the whole crossing). The report says how much was run.
+// The passage of SS4 + 30 C80 at 120 km/h on an FRA class 5 track (75,188 equations with
+// MECS) costs about 0.03 s a step while the train stands on the approach and 0.077 s on
+// average over the whole crossing (2 cores; 7.5 coupling iterations a step, as the
+// wagons' wheels lift), so a whole crossing (50,398 steps of 1 ms) takes about 65 minutes
+// for MECS; `passage_seconds` (default 1; 0 for the whole crossing) sets how much of each
+// passage is run. The report says how much was run.
 import "bridges" as bridges;
 import "vehicles" as lib;
 
-let passage_seconds = 1.0;
+let passage_seconds = arg("passage_seconds", 1.0);
+if passage_seconds <= 0.0 { passage_seconds = (); }
 let nl = "\n";
 
 // The paper's values (Zhu et al. 2019: Table 2, Figs. 4-6 and 10-20, as quoted in the
@@ -159,7 +162,7 @@ for kind in ["mecs", "oecs"] {
     plot_history(p.bridge(), #{ file: `passage_${kind}_mid.png`, series: [[b.mid[2], "uz"]] });
 }
 let covered = rows[0].time[rows[0].time.len() - 1];
-report += `Run: ${fmt(covered, 3)} s of train time (${rows[0].stats.steps} steps) of each passage, from the train standing on the approach; ${if passage_seconds == () { "the whole crossing." } else { "**not the whole crossing**: set passage_seconds to () in the script for it." }}${nl}${nl}`;
+report += `Run: ${fmt(covered, 3)} s of train time (${rows[0].stats.steps} steps) of each passage, from the train standing on the approach; ${if passage_seconds == () { "the whole crossing." } else { "**not the whole crossing**: run the script with `--set passage_seconds=0` for it." }}${nl}${nl}`;
 report += "| | paper | MECS | OECS |\n|---|---|---|---|\n";
 // the paper's MECS / OECS values: deck accelerations, then span / deflection of spans 1-3
 let paper_col = ["2.257 / 2.248", "0.737 / 0.743", "4667", "4035", "1442"];

@@ -3,7 +3,7 @@
 // one cable model (MECS unless `--set cables=oecs`): the deck's accelerations and
 // deflections against the code limits and the paper, the central tower's top, the
 // longest stay's and a stabilising cable's tension ranges, the train's safety peaks, and
-// the run's cost. About half an hour for MECS on a 2-core machine.
+// the run's cost. About 65 minutes for MECS on a 2-core machine.
 //
 //   cargo run --release -- run scripts/long/drcb_crossing.rhai --out out/crossing [--set cables=oecs]
 import "bridges" as bridges;
