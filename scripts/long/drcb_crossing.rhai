@@ -5,7 +5,7 @@
 // longest stay's and a stabilising cable's tension ranges, the train's safety peaks, and
 // the run's cost. About 65 minutes for MECS on a 2-core machine.
 //
-//   cargo run --release -- run scripts/long/drcb_crossing.rhai --out out/crossing [--set cables=oecs]
+//   cargo run --release -- run scripts/long/drcb_crossing.rhai --out out/crossing [--set cables=oecs] [--set seconds=0.3]
 import "bridges" as bridges;
 import "vehicles" as lib;
 
@@ -19,10 +19,14 @@ let b = bridges::drcb(#{ cables: kind, track: true, approach: tr.length() + 5.0 
 b.model.shape(b.shape);
 let top = b.towers[1].top;
 let cables = [b.longest, b.stabilisers[0]];
-let p = b.model.passage(tr, #{ track: b.track, speed: speed, dt: 0.001, irregularity: irr,
-                               damping: #{ zeta: 0.02, f1: 0.27, f2: 3.0 },
-                               record: #{ nodes: b.mid + [top], cables: cables },
-                               accept_stalls: true, file: `crossing_${kind}.csv` });
+let o = #{ track: b.track, speed: speed, dt: 0.001, irregularity: irr,
+           damping: #{ zeta: 0.02, f1: 0.27, f2: 3.0 },
+           record: #{ nodes: b.mid + [top], cables: cables },
+           accept_stalls: true, file: `crossing_${kind}.csv` };
+// `--set seconds=0.3`: the first 0.3 s alone (the train on the approach), the cost of a step
+let seconds = arg("seconds", 0.0);
+if seconds > 0.0 { o.duration = seconds; }
+let p = b.model.passage(tr, o);
 let s = p.stats();
 print(`${kind}: ${s.steps} steps, ${s.dofs} equations, ${s.wall_time / 60.0} min, ${1000.0 * s.wall_time / s.steps} ms/step, ${s.coupling_iterations.to_float() / s.steps} coupling iterations/step (at most ${s.coupling_max}), ${s.stalled_steps} stalled`);
 if p.stopped() != () { print(`stopped: ${p.stopped().message}`); }
