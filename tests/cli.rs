@@ -15,8 +15,14 @@ fn scratch(tag: &str) -> PathBuf {
 
 /// Run `stayrail ARGS` in `dir`, with `stdin` piped in.
 fn stayrail(dir: &Path, args: &[&str], stdin: &str) -> Output {
+    stayrail_env(dir, args, stdin, &[])
+}
+
+/// As [`stayrail`], with the environment variables `env` set.
+fn stayrail_env(dir: &Path, args: &[&str], stdin: &str, env: &[(&str, &str)]) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(dir)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
@@ -163,12 +169,12 @@ let h = m.transient(#{ dt: 0.01, duration: 0.05 });
 "#,
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_stayrail"))
-        .args(["run", "sdof.rhai"])
-        .current_dir(&dir)
-        .env("STAYRAIL_PROGRESS_SECONDS", "0")
-        .output()
-        .unwrap();
+    let out = stayrail_env(
+        &dir,
+        &["run", "sdof.rhai"],
+        "",
+        &[("STAYRAIL_PROGRESS_SECONDS", "0")],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let err = text(&out.stderr);
     let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("t = ")).collect();

@@ -342,15 +342,6 @@ impl Assembler {
     }
 
     /// Add the local force `f` of the element with nodes `nodes` into node space.
-    fn add_force(&self, e: &ElementDef, f: &[f64; 12], fnode: &mut [NodeVec]) {
-        let nd = e.element().node_dofs();
-        for (k, n) in e.nodes().into_iter().enumerate() {
-            for d in 0..nd {
-                fnode[n][d] += f[k * nd + d];
-            }
-        }
-    }
-
     /// Assemble the resisting forces in node space (`fnode`, every node, six components)
     /// and, if `values` is given, the tangent stiffness (upper triangle, zeroed first).
     pub fn resisting(
@@ -401,7 +392,7 @@ impl Assembler {
             f.fill(0.0);
             let want_k = values.is_some();
             element_response(model, state, id, &mut f, want_k.then_some(&mut k));
-            self.add_force(e, &f, fnode);
+            add_force(e, &f, fnode, 0..fnode.len());
             if let Some(v) = values.as_deref_mut() {
                 self.scatter(&self.elems[id], state, &k, v);
             }
@@ -648,25 +639,29 @@ pub fn element_response(
     e.response(model, &state.trial(model, e), &state.elements[id], f, k);
 }
 
+/// Add element `e`'s end forces `f` to those of its nodes in `nodes`, whose forces are
+/// `fnode` (from `nodes.start` on).
+fn add_force(e: &ElementDef, f: &[f64; 12], fnode: &mut [NodeVec], nodes: std::ops::Range<usize>) {
+    let nd = e.element().node_dofs();
+    for (k, n) in e.nodes().into_iter().enumerate() {
+        if nodes.contains(&n) {
+            for d in 0..nd {
+                fnode[n - nodes.start][d] += f[k * nd + d];
+            }
+        }
+    }
+}
+
 /// The resisting forces of `parts` (node ranges in order, covering `fnode`) assembled on
 /// as many threads: halves of the list run side by side on disjoint halves of `fnode`.
 fn forces_in_parts(model: &Model, state: &State, parts: &[Part], fnode: &mut [NodeVec]) {
     if let [part] = parts {
-        let first = part.nodes.start;
         fnode.fill([0.0; 6]);
         let mut f = [0.0; 12];
         for &id in &part.elements {
             f.fill(0.0);
             element_response(model, state, id, &mut f, None);
-            let e = &model.elements[id];
-            let nd = e.element().node_dofs();
-            for (k, n) in e.nodes().into_iter().enumerate() {
-                if part.nodes.contains(&n) {
-                    for d in 0..nd {
-                        fnode[n - first][d] += f[k * nd + d];
-                    }
-                }
-            }
+            add_force(&model.elements[id], &f, fnode, part.nodes.clone());
         }
         return;
     }
