@@ -98,6 +98,58 @@ pub fn stale_partials(out_dir: &Path) -> Vec<(String, Option<u32>)> {
     stale
 }
 
+/// The lock file that marks an output folder as in use by a run.
+const LOCK_FILE: &str = ".stayrail.lock";
+
+/// An output folder held by this process for the length of a run: an operating-system
+/// lock on `.stayrail.lock` in it, released when this is dropped or the process ends
+/// (killed runs leave no stale lock).
+#[derive(Debug)]
+pub struct FolderLock {
+    _file: std::fs::File,
+}
+
+/// Take `out_dir` (created if missing) for this run, or refuse with the process that
+/// holds it: two runs streaming into one folder would mix each other's records.
+pub fn lock_folder(out_dir: &Path) -> Result<FolderLock> {
+    use std::io::{Read, Seek, Write};
+    let io = |source| Error::Io {
+        path: out_dir.join(LOCK_FILE).display().to_string(),
+        source,
+    };
+    std::fs::create_dir_all(out_dir).map_err(io)?;
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(out_dir.join(LOCK_FILE))
+        .map_err(io)?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let mut holder = String::new();
+            let _ = file.read_to_string(&mut holder);
+            let by = match holder.trim().parse::<u32>() {
+                Ok(pid) => format!("another stayrail run (process {pid})"),
+                Err(_) => "another stayrail run".to_string(),
+            };
+            return Err(Error::input(format!(
+                "output folder {} is in use by {by}; give this run a folder of its own with \
+                 --out DIR, or wait for that run to end",
+                out_dir.display()
+            )));
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+    }
+    // the holder's process id, for the refusal message of a second run
+    file.set_len(0).map_err(io)?;
+    file.rewind().map_err(io)?;
+    write!(file, "{}", std::process::id()).map_err(io)?;
+    file.flush().map_err(io)?;
+    Ok(FolderLock { _file: file })
+}
+
 /// Write `bytes` to `path` whole: into a temporary file beside it, then rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let io = |source| Error::Io {

@@ -20,7 +20,7 @@ use stayrail::script::run::{innermost, module_file, module_of};
 use stayrail::script::{create_engine, ScriptEnv};
 use std::collections::HashMap;
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Rhai keywords and built-in statements offered by Tab completion.
@@ -417,6 +417,15 @@ fn on_ctrl_c() {
 /// Run the REPL until the user leaves it (Ctrl-D). Files are written under `out/`.
 pub fn run() -> ExitCode {
     let mut session = Session::new(ScriptEnv::new("out", Some(PathBuf::from("."))));
+    // A session holds out/ as a script run does; a second session there is warned
+    // rather than refused, since it may only be used to look at results.
+    let _lock = match stayrail::output::lock_folder(Path::new("out")) {
+        Ok(lock) => Some(lock),
+        Err(e) => {
+            eprintln!("warning: {e}; files this session writes may mix with that run's");
+            None
+        }
+    };
     // While the editor reads a line, rustyline installs its own SIGINT handler (Ctrl-C then
     // clears the line) and restores this one afterwards, so this one fires only while an
     // input is being evaluated.

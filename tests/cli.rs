@@ -289,3 +289,45 @@ fn unfinished_files_of_ended_runs_are_reported() {
     assert!(dir.join("out/.old.csv.partial").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_second_run_into_a_folder_in_use_is_refused() {
+    // Requirement: two runs never stream into one output folder: while one run (here a
+    // REPL session, which holds out/ for as long as it is open) uses the folder, a script
+    // run into it is refused with a message naming the holder and the remedy, and once
+    // the holder has ended the same run goes through.
+    let dir = scratch("lock");
+    std::fs::write(dir.join("ok.rhai"), "print(1);").unwrap();
+    let mut holder = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+        .current_dir(&dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = holder.id().to_string();
+    // the lock file names its holder once the lock is taken
+    let lock = dir.join("out/.stayrail.lock");
+    for _ in 0..200 {
+        if std::fs::read_to_string(&lock).is_ok_and(|s| s == pid) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(25));
+    }
+    let refused = stayrail(&dir, &["run", "ok.rhai"], "");
+    assert_eq!(refused.status.code(), Some(1));
+    assert_eq!(
+        text(&refused.stderr),
+        format!(
+            "ok.rhai: output folder out is in use by another stayrail run (process {pid}); \
+             give this run a folder of its own with --out DIR, or wait for that run to end\n"
+        )
+    );
+    assert_eq!(text(&refused.stdout), "");
+    drop(holder.stdin.take());
+    assert!(holder.wait().unwrap().success());
+    let after = stayrail(&dir, &["run", "ok.rhai"], "");
+    assert_eq!(after.status.code(), Some(0), "{}", text(&after.stderr));
+    assert_eq!(text(&after.stdout), "1\n");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -102,6 +102,10 @@ pub fn run_file(path: &Path, out_dir: &Path, set: &[String]) -> Result<(), Scrip
     let src = std::fs::read_to_string(path).map_err(|e| ScriptError {
         message: format!("{name}: {e}"),
     })?;
+    // held until the run ends: a second run into this folder is refused
+    let _lock = crate::output::lock_folder(out_dir).map_err(|e| ScriptError {
+        message: format!("{name}: {e}"),
+    })?;
     for (file, pid) in crate::output::stale_partials(out_dir) {
         let by = pid.map_or("an earlier run".to_string(), |p| format!("process {p}"));
         eprintln!(
