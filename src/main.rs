@@ -3,6 +3,8 @@
 mod repl;
 
 use clap::{Parser, Subcommand};
+use stayrail::script::limits::{Limits, MAX_CALL_DEPTH};
+use stayrail::script::run::RunOptions;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -27,6 +29,27 @@ enum Command {
         /// more (e.g. --set speed=120 --set cables=oecs).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// A folder besides the script's and the stdlib that `import` may load modules
+        /// from; repeat for more.
+        #[arg(long = "allow-import", value_name = "DIR")]
+        allow_import: Vec<PathBuf>,
+        /// Most script operations the script may run (0 for no limit); the analyses
+        /// themselves run in Rust and do not count.
+        #[arg(long, value_name = "N", default_value_t = Limits::default().operations)]
+        max_operations: u64,
+        /// Most nested function calls.
+        #[arg(long, value_name = "N", default_value_t = Limits::default().call_depth as u64,
+              value_parser = clap::value_parser!(u64).range(1..=MAX_CALL_DEPTH as u64))]
+        max_call_depth: u64,
+        /// Most characters in one string (0 for no limit).
+        #[arg(long, value_name = "N", default_value_t = Limits::default().string_len)]
+        max_string: usize,
+        /// Most items in one array (0 for no limit).
+        #[arg(long, value_name = "N", default_value_t = Limits::default().array_len)]
+        max_array: usize,
+        /// Most entries in one object map (0 for no limit).
+        #[arg(long, value_name = "N", default_value_t = Limits::default().map_len)]
+        max_map: usize,
     },
     /// Print the reference of every script function and stdlib module function.
     Doc,
@@ -35,8 +58,30 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Some(Command::Run { file, out, set }) => {
-            match stayrail::script::run::run_file(&file, &out, &set) {
+        Some(Command::Run {
+            file,
+            out,
+            set,
+            allow_import,
+            max_operations,
+            max_call_depth,
+            max_string,
+            max_array,
+            max_map,
+        }) => {
+            let opts = RunOptions {
+                out_dir: out,
+                set,
+                limits: Limits {
+                    operations: max_operations,
+                    call_depth: max_call_depth as usize,
+                    string_len: max_string,
+                    array_len: max_array,
+                    map_len: max_map,
+                },
+                allow_import,
+            };
+            match stayrail::script::run::run_file(&file, &opts) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("{e}");

@@ -331,3 +331,105 @@ fn a_second_run_into_a_folder_in_use_is_refused() {
     assert_eq!(text(&after.stdout), "1\n");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_runaway_script_stops_at_its_limits_with_the_flag_to_raise() {
+    // Requirement: a script that loops for ever, builds a huge array or string, or
+    // recurses without end stops with an error at its position that names the limit and
+    // the flag that raises it; nothing runs until killed or aborts on an allocation.
+    let dir = scratch("limits");
+    let cases = [
+        (
+            "let i = 0; loop { i += 1; }",
+            &["--max-operations", "100000"][..],
+            "loop.rhai:1:24: Too many operations (the limit is 100000 script operations; \
+             raise it with --max-operations N (0 for none))\n",
+        ),
+        (
+            "let a = []; a.pad(10000000000, 0);",
+            &[][..],
+            "loop.rhai:1:15: Size of array/BLOB too large (the limit is 16777216; raise it \
+             with --max-array N (0 for none))\n",
+        ),
+        (
+            "let s = \"a\"; s.pad(1000000000, \"b\");",
+            &[][..],
+            "loop.rhai:1:16: Length of string too large (the limit is 67108864; raise it \
+             with --max-string N (0 for none))\n",
+        ),
+        (
+            "fn f(n) { f(n + 1) } f(0);",
+            &["--max-call-depth", "20"][..],
+            "loop.rhai:1:22: Stack overflow (the limit is 20 nested calls; raise it with \
+             --max-call-depth N (at most 256))\n",
+        ),
+    ];
+    for (src, flags, expect) in cases {
+        std::fs::write(dir.join("loop.rhai"), src).unwrap();
+        let mut args = vec!["run", "loop.rhai"];
+        args.extend_from_slice(flags);
+        let out = stayrail(&dir, &args, "");
+        assert_eq!(out.status.code(), Some(1), "{src}");
+        assert_eq!(text(&out.stderr), expect, "{src}");
+    }
+    // the default operations limit leaves room for real work
+    std::fs::write(
+        dir.join("loop.rhai"),
+        "let i = 0; while i < 1000000 { i += 1; } print(i);",
+    )
+    .unwrap();
+    let out = stayrail(&dir, &["run", "loop.rhai"], "");
+    assert_eq!(text(&out.stdout), "1000000\n", "{}", text(&out.stderr));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn import_loads_only_from_the_scripts_folder_the_stdlib_and_allowed_folders() {
+    // Requirement: `import` resolves in the script's folder and the stdlib only; a path
+    // that leads out of them (`../`, an absolute path) is refused with a message naming
+    // the module and `--allow-import`, and `--allow-import DIR` lets that folder in.
+    let dir = scratch("import");
+    let lib = dir.join("lib");
+    let work = dir.join("work");
+    std::fs::create_dir_all(&lib).unwrap();
+    std::fs::create_dir_all(&work).unwrap();
+    std::fs::write(lib.join("helpers.rhai"), "fn two() { 2 }").unwrap();
+    std::fs::write(work.join("near.rhai"), "fn one() { 1 }").unwrap();
+    std::fs::write(
+        work.join("up.rhai"),
+        "import \"near\" as n; print(n::one());\nimport \"../lib/helpers\" as h; print(h::two());",
+    )
+    .unwrap();
+    let real_lib = lib.canonicalize().unwrap();
+    let refused = stayrail(&work, &["run", "up.rhai"], "");
+    assert_eq!(refused.status.code(), Some(1));
+    assert_eq!(text(&refused.stdout), "1\n");
+    let stdlib = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib"))
+        .canonicalize()
+        .unwrap();
+    let stdlib = stdlib.display();
+    assert_eq!(
+        text(&refused.stderr),
+        format!(
+            "up.rhai:2:8: import \"../lib/helpers\": the module {}/helpers.rhai is outside \
+             the folders modules load from ({}, {stdlib}); allow its folder with \
+             --allow-import DIR\n",
+            real_lib.display(),
+            work.canonicalize().unwrap().display()
+        )
+    );
+    let absolute = format!(
+        "import \"{}/helpers\" as h; print(h::two());",
+        lib.display()
+    );
+    std::fs::write(work.join("abs.rhai"), absolute).unwrap();
+    let refused = stayrail(&work, &["run", "abs.rhai"], "");
+    assert_eq!(refused.status.code(), Some(1), "{}", text(&refused.stderr));
+    let lib_arg = lib.display().to_string();
+    for script in ["up.rhai", "abs.rhai"] {
+        let allowed = stayrail(&work, &["run", script, "--allow-import", &lib_arg], "");
+        assert_eq!(allowed.status.code(), Some(0), "{}", text(&allowed.stderr));
+        assert!(text(&allowed.stdout).ends_with("2\n"));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -6,6 +6,8 @@
 //! every example all read the same list.
 
 pub mod args;
+mod imports;
+pub mod limits;
 pub mod modal_api;
 pub mod model_api;
 pub mod opts;
@@ -51,6 +53,11 @@ pub struct ScriptEnv {
     pub script_dir: Option<PathBuf>,
     /// The command line's `--set key=value` arguments (`arg(key, default)`).
     pub args: Arc<args::ScriptArgs>,
+    /// How much the script may do ([`limits::Limits`]).
+    pub limits: limits::Limits,
+    /// Folders besides the script's and the stdlib that `import` may load from
+    /// (`--allow-import DIR`), searched after the script's folder.
+    pub allow_import: Vec<PathBuf>,
 }
 
 impl ScriptEnv {
@@ -60,7 +67,19 @@ impl ScriptEnv {
             out_dir: out_dir.into(),
             script_dir,
             args: Arc::default(),
+            limits: limits::Limits::default(),
+            allow_import: Vec::new(),
         }
+    }
+
+    /// The folders `import` searches, in order: the script's, the allowed ones, the stdlib.
+    pub fn import_dirs(&self) -> Vec<PathBuf> {
+        self.script_dir
+            .iter()
+            .chain(&self.allow_import)
+            .cloned()
+            .chain([stdlib_dir()])
+            .collect()
     }
 
     /// The same environment with the script arguments `args`.
@@ -158,7 +177,8 @@ pub fn doc(signature: &'static str, doc: &'static str, example: &'static str) ->
 }
 
 /// Build the engine used everywhere: all stayrail functions registered, `import` resolving
-/// next to the script and in the stdlib, Ctrl-C able to stop a running script.
+/// next to the script, in allowed folders and in the stdlib (and nowhere else), the
+/// script's limits set, Ctrl-C able to stop a running script.
 pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
     let mut engine = Engine::new();
     engine.set_max_expr_depths(256, 256);
@@ -169,16 +189,8 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
             None
         }
     });
-    let mut resolvers = rhai::module_resolvers::ModuleResolversCollection::new();
-    if let Some(dir) = &env.script_dir {
-        resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
-            dir,
-        ));
-    }
-    resolvers.push(rhai::module_resolvers::FileModuleResolver::new_with_path(
-        stdlib_dir(),
-    ));
-    engine.set_module_resolver(resolvers);
+    env.limits.apply(&mut engine);
+    engine.set_module_resolver(imports::ConfinedResolver::new(env.import_dirs()));
 
     let env = Arc::new(env);
     let mut api = Api {

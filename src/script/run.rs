@@ -1,6 +1,7 @@
 //! Running a `.rhai` file: compile, evaluate, and report an error as `FILE:LINE:COL: message`.
 
-use super::{create_engine, stdlib_dir, ScriptEnv};
+use super::limits::Limits;
+use super::{create_engine, ScriptEnv};
 use rhai::{EvalAltResult, Position};
 use std::path::{Path, PathBuf};
 
@@ -77,26 +78,36 @@ pub fn module_of(err: &EvalAltResult) -> Option<String> {
     }
 }
 
-/// The file that `import "name"` loads in `env`: next to the script first, then in the
-/// stdlib (the engine's resolvers, in their order; the extension is forced to `.rhai`).
+/// The file that `import "name"` loads in `env`: searched in [`ScriptEnv::import_dirs`]'s
+/// order, as the engine's resolver does (the extension is forced to `.rhai`).
 pub fn module_file(env: &ScriptEnv, name: &str) -> Option<PathBuf> {
     let file = Path::new(name).with_extension("rhai");
-    if file.is_absolute() {
-        return Some(file).filter(|f| f.is_file());
-    }
-    env.script_dir
-        .iter()
-        .cloned()
-        .chain([stdlib_dir()])
+    env.import_dirs()
+        .into_iter()
         .map(|dir| dir.join(&file))
         .find(|f| f.is_file())
 }
 
-/// Run the script at `path` with output under `out_dir` and the script arguments `set`
-/// (`key=value`); a `--set` the script never read is warned about at the end.
-pub fn run_file(path: &Path, out_dir: &Path, set: &[String]) -> Result<(), ScriptError> {
+/// How a script file is run: the command line's choices.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Folder for every file the script writes.
+    pub out_dir: PathBuf,
+    /// The script arguments, `key=value` (`--set`).
+    pub set: Vec<String>,
+    /// How much the script may do.
+    pub limits: Limits,
+    /// Folders besides the script's and the stdlib that `import` may load from.
+    pub allow_import: Vec<PathBuf>,
+}
+
+/// Run the script at `path` as `opts` say; a `--set` the script never read is warned
+/// about at the end. The output folder is held for the run: a second run into it is
+/// refused.
+pub fn run_file(path: &Path, opts: &RunOptions) -> Result<(), ScriptError> {
     let name = path.display().to_string();
-    let args = super::args::ScriptArgs::parse(set).map_err(|e| ScriptError {
+    let out_dir = opts.out_dir.as_path();
+    let args = super::args::ScriptArgs::parse(&opts.set).map_err(|e| ScriptError {
         message: e.to_string(),
     })?;
     let src = std::fs::read_to_string(path).map_err(|e| ScriptError {
@@ -114,7 +125,9 @@ pub fn run_file(path: &Path, out_dir: &Path, set: &[String]) -> Result<(), Scrip
             out_dir.join(file).display()
         );
     }
-    let env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf)).with_args(args);
+    let mut env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf)).with_args(args);
+    env.limits = opts.limits;
+    env.allow_import = opts.allow_import.clone();
     let result = run_source(&name, &src, env.clone());
     let unread = env.args.unread();
     if !unread.is_empty() {
@@ -160,7 +173,9 @@ fn located(name: &str, env: &ScriptEnv, e: &EvalAltResult) -> ScriptError {
         None => name.to_string(),
         Some(m) => module_file(env, &m).map_or(m, |f| f.display().to_string()),
     };
-    ScriptError {
-        message: locate(&file, e),
+    let mut message = locate(&file, e);
+    if let Some(hint) = env.limits.hint(e) {
+        message.push_str(&format!(" ({hint})"));
     }
+    ScriptError { message }
 }
