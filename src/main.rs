@@ -3,6 +3,7 @@
 mod repl;
 
 use clap::{Parser, Subcommand};
+use stayrail::results::table::{merge, Shard};
 use stayrail::script::limits::{Limits, MAX_CALL_DEPTH};
 use stayrail::script::run::RunOptions;
 use std::path::PathBuf;
@@ -50,6 +51,21 @@ enum Command {
         /// Most entries in one object map (0 for no limit).
         #[arg(long, value_name = "N", default_value_t = Limits::default().map_len)]
         max_map: usize,
+        /// Run the i-th of n shares of every sweep in the script (0 <= i < n), writing
+        /// tables that `stayrail merge` joins; `auto` reads a Slurm job array's or a
+        /// Kubernetes Indexed Job's index.
+        #[arg(long, value_name = "i/n|auto")]
+        shard: Option<String>,
+    },
+    /// Join the sweep tables that `run --shard` wrote in the folders DIR... into the tables
+    /// a single run writes.
+    Merge {
+        /// Folders holding shard files (NAME.shard-i-of-n.csv).
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Folder for the merged tables.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
     },
     /// Print the reference of every script function and stdlib module function.
     Doc,
@@ -68,7 +84,18 @@ fn main() -> ExitCode {
             max_string,
             max_array,
             max_map,
+            shard,
         }) => {
+            let shard = match shard
+                .map(|s| Shard::parse(&s, |k| std::env::var(k).ok()))
+                .transpose()
+            {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("{e}");
+                    return ExitCode::FAILURE;
+                }
+            };
             let opts = RunOptions {
                 out_dir: out,
                 set,
@@ -80,6 +107,7 @@ fn main() -> ExitCode {
                     map_len: max_map,
                 },
                 allow_import,
+                shard,
             };
             match stayrail::script::run::run_file(&file, &opts) {
                 Ok(()) => ExitCode::SUCCESS,
@@ -89,6 +117,18 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Some(Command::Merge { dirs, out }) => match merge(&dirs, &out) {
+            Ok(files) => {
+                for f in files {
+                    println!("{}", f.display());
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        },
         Some(Command::Doc) => {
             let (_, docs) =
                 stayrail::script::create_engine(stayrail::script::ScriptEnv::new("out", None));

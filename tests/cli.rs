@@ -433,3 +433,98 @@ fn import_loads_only_from_the_scripts_folder_the_stdlib_and_allowed_folders() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A script with two sweeps: script cases of unequal length, and passages over speeds and
+/// irregularity seeds.
+const SWEEPS: &str = r#"import "vehicles" as lib;
+let t = sweep([#{ k: 1 }, #{ k: 2, cables: "oecs, sagged" }, #{ k: 3 }, #{ k: 4 }, #{ k: 5 }],
+              |c| #{ root: c.k.to_float().sqrt() });
+t.save_csv("roots.csv");
+let m = model();
+let c = material(#{ e: 3.4e10, rho: 2500 });
+let s = section(#{ a: 4.0, iy: 2.0, iz: 8.0, j: 3.0 });
+let n = [];
+for i in 0..=10 { n.push(m.node(i * 2.0, 0, 0)); }
+for i in 0..10 { m.beam(n[i], n[i + 1], c, s); }
+m.fix(n[0], "x y z rx");
+m.fix(n[10], "y z");
+m.gravity(9.81);
+m.statics();
+let p = m.passage_sweep(train([lib::hs_car()]), #{ rails: [n, n], speeds: [20.0, 25.0, 30.0], seeds: [1, 2, 3],
+    irregularity: #{ spectrum: "fra5", length: 200.0 }, dt: 0.002, duration: 0.2, record: #{ nodes: [n[5]] } });
+p.save_csv("speeds.csv");
+"#;
+
+/// Requirement: four shards of a script's sweeps, run as separate processes (one of them
+/// told its share by Slurm's array variables), merge into exactly (byte for byte) the
+/// tables a single run writes; a missing shard and a share that is no share are refused.
+#[test]
+fn four_shards_merge_into_the_single_runs_tables() {
+    let dir = scratch("shards");
+    std::fs::write(dir.join("s.rhai"), SWEEPS).unwrap();
+    let out = stayrail(&dir, &["run", "s.rhai", "--out", "single"], "");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    for i in 0..4 {
+        let folder = format!("shard{i}");
+        let out = if i == 2 {
+            stayrail_env(
+                &dir,
+                &["run", "s.rhai", "--out", &folder, "--shard", "auto"],
+                "",
+                &[
+                    ("SLURM_ARRAY_TASK_ID", "3"),
+                    ("SLURM_ARRAY_TASK_MIN", "1"),
+                    ("SLURM_ARRAY_TASK_COUNT", "4"),
+                ],
+            )
+        } else {
+            let share = format!("{i}/4");
+            stayrail(
+                &dir,
+                &["run", "s.rhai", "--out", &folder, "--shard", &share],
+                "",
+            )
+        };
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let first =
+            std::fs::read_to_string(dir.join(&folder).join(format!("roots.shard-{i}-of-4.csv")))
+                .unwrap();
+        assert!(
+            first.starts_with(&format!("# stayrail shard {i} of 4 (5 cases)\n")),
+            "{first}"
+        );
+    }
+    let out = stayrail(
+        &dir,
+        &["merge", "shard0", "shard1", "shard2", "--out", "merged"],
+        "",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "merge: roots.csv: shard 3 of 4 missing (run them, or give their folders)\n"
+    );
+    let out = stayrail(
+        &dir,
+        &[
+            "merge", "shard0", "shard1", "shard2", "shard3", "--out", "merged",
+        ],
+        "",
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "merged/roots.csv\nmerged/speeds.csv\n");
+    for name in ["roots.csv", "speeds.csv"] {
+        let one = std::fs::read_to_string(dir.join("single").join(name)).unwrap();
+        let merged = std::fs::read_to_string(dir.join("merged").join(name)).unwrap();
+        assert_eq!(merged, one, "{name}");
+    }
+    let one = std::fs::read_to_string(dir.join("single/speeds.csv")).unwrap();
+    assert_eq!(one.lines().count(), 10, "{one}");
+    let out = stayrail(&dir, &["run", "s.rhai", "--shard", "4/4"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "--shard '4/4': give i/n with 0 <= i < n (0/4 is the first of four shards) or auto\n"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

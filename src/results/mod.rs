@@ -17,6 +17,8 @@ use crate::output::tmp_path;
 use crate::solve::assembly::Assembler;
 use crate::solve::dofs::{NodeDofs, NONE};
 pub use crate::solve::newmark::RunStats;
+
+pub mod table;
 use crate::solve::newmark::TransientState;
 use crate::solve::State;
 use crate::{Error, Result};
@@ -679,6 +681,20 @@ impl History {
 /// `STAYRAIL_PROGRESS_SECONDS` sets another).
 pub const BATCH_INTERVAL: f64 = 10.0;
 
+thread_local! {
+    /// Set while a sweep's case runs on this thread: its runs show no progress of their own.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f` with the progress display of its runs off (the cases of a sweep, which run side
+/// by side and report one line each when they end).
+pub fn quietly<R>(f: impl FnOnce() -> R) -> R {
+    let was = QUIET.with(|q| q.replace(true));
+    let r = f();
+    QUIET.with(|q| q.set(was));
+    r
+}
+
 /// Progress of a long run on stderr (simulated time, steps/s, expected finish, and a
 /// passage's coupling iterations): a line redrawn with `\r` on a terminal; off one, a line
 /// every [`BATCH_INTERVAL`] s, so that a batch job's log shows how far it is.
@@ -705,7 +721,7 @@ impl Progress {
             .filter(|v| *v >= 0.0)
             .unwrap_or(BATCH_INTERVAL);
         Progress {
-            enabled,
+            enabled: enabled && !QUIET.with(std::cell::Cell::get),
             every,
             tty: std::io::stderr().is_terminal(),
             total,

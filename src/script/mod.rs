@@ -16,6 +16,7 @@ pub mod plot_api;
 pub mod railway;
 pub mod run;
 pub mod stdlib_doc;
+pub mod sweep_api;
 pub mod track_api;
 pub mod transient_api;
 
@@ -58,6 +59,8 @@ pub struct ScriptEnv {
     /// Folders besides the script's and the stdlib that `import` may load from
     /// (`--allow-import DIR`), searched after the script's folder.
     pub allow_import: Vec<PathBuf>,
+    /// The share of every sweep this run does (`--shard i/n`); all of it when `None`.
+    pub shard: Option<crate::results::table::Shard>,
 }
 
 impl ScriptEnv {
@@ -69,6 +72,7 @@ impl ScriptEnv {
             args: Arc::default(),
             limits: limits::Limits::default(),
             allow_import: Vec::new(),
+            shard: None,
         }
     }
 
@@ -213,6 +217,7 @@ fn register_all(api: &mut Api) {
     plot_api::register(api);
     railway::register(api);
     passage_api::register(api);
+    sweep_api::register(api);
     args::register(api);
 }
 

@@ -9,8 +9,10 @@ use super::transient_api::{damping, integrator, record_spec, HistoryRef};
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
 use crate::analysis::checks::{cable_resonance, deck_checks, SpanCheck};
 use crate::analysis::passage::{passage, Passage, PassageOptions, Rails};
+use crate::model::Model;
 use crate::results::{dof_index, Quantity};
 use crate::solve::newmark::TransientOptions;
+use crate::solve::state::State;
 use crate::train::Train;
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};
@@ -20,7 +22,8 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct PassageRef(pub Arc<Passage>);
 
-const KEYS: &[&str] = &[
+/// The keys `m.passage` takes.
+pub(super) const KEYS: &[&str] = &[
     "track",
     "rails",
     "speed",
@@ -89,7 +92,31 @@ fn rails_of(o: &Opts, model: &crate::model::Model) -> Result<Rails> {
     }
 }
 
+/// `m.passage(tr, map)`: the passage from the model's current state (which it leaves as
+/// it is).
 fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRef> {
+    {
+        // passages of one model in a sweep's cases run side by side
+        let s = m.read();
+        if s.state.covers(&s.model) {
+            return run_on(&s.model, &s.state, tr, map, env);
+        }
+    }
+    let mut s = m.write();
+    let Session { model, state } = &mut *s;
+    state.extend_to(model);
+    run_on(model, state, tr, map, env)
+}
+
+/// The passage of `tr` that the options `map` describe, from `state` of `model` (which
+/// must cover every node: [`State::extend_to`]).
+pub(super) fn run_on(
+    model: &Model,
+    state: &State,
+    tr: &Train,
+    map: &Map,
+    env: &ScriptEnv,
+) -> Result<PassageRef> {
     let o = Opts::new(map, "passage", KEYS)?;
     let dt = o.num_or("dt", 0.001)?;
     if !(dt > 0.0 && dt.is_finite()) {
@@ -139,9 +166,6 @@ fn run(m: &ModelRef, tr: &Train, map: &Map, env: &ScriptEnv) -> Result<PassageRe
         accept_stalls: o.bool_or("accept_stalls", false)?,
     };
     let spec = record_spec(&o, "passage", "passage", env)?;
-    let mut s = m.write();
-    let Session { model, state } = &mut *s;
-    state.extend_to(model);
     let rails = rails_of(&o, model)?;
     let p = passage(model, state, &rails, tr, &opts, &spec)?;
     super::railway::report_warnings("passage", &p.train);

@@ -660,6 +660,43 @@ fn peak_in(p: &crate::train::run::Peaks, what: &str) -> Result<f64> {
     })
 }
 
+/// The irregularity sample that `irregularity(#{ ... })` makes of the option map `m`.
+pub(super) fn irregularity_of(m: &Map) -> Result<Arc<Irregularity>> {
+    let o = Opts::new(
+        m,
+        "irregularity",
+        &["spectrum", "seed", "length", "wavelengths", "components"],
+    )?;
+    let spec = Spectrum::parse(&o.req_str("spectrum")?)?;
+    let seed = index(o.req("seed")?, "irregularity: 'seed'")? as u64;
+    let length = o.req_pos("length")?;
+    let wl = match o.get("wavelengths") {
+        None => [1.0, 150.0],
+        Some(v) => super::opts::vec_n::<2>(v, "irregularity: 'wavelengths'")?,
+    };
+    let mut irr = Irregularity::generate(spec, seed, length, wl)?;
+    if let Some(v) = o.get("components") {
+        let names = v.clone().into_typed_array::<String>().map_err(|_| {
+            Error::input(format!(
+                "irregularity: 'components' must be an array of names from {}",
+                COMPONENTS.join(", ")
+            ))
+        });
+        let mut keep = Vec::new();
+        for n in names? {
+            let i = COMPONENTS.iter().position(|&c| c == n).ok_or_else(|| {
+                Error::input(format!(
+                    "irregularity: unknown component '{n}'; known: {}",
+                    COMPONENTS.join(", ")
+                ))
+            });
+            keep.push(i?);
+        }
+        irr.keep_only(&keep);
+    }
+    Ok(Arc::new(irr))
+}
+
 /// Register the railway names.
 pub fn register(api: &mut Api) {
     api.engine.register_type_with_name::<Vehicle>("Vehicle");
@@ -954,40 +991,7 @@ print(irr.at(100.0));"#,
         ),
     )
     .register_into_engine(api.engine, |m: Map| -> Rr<Arc<Irregularity>> {
-        let o = Opts::new(
-            &m,
-            "irregularity",
-            &["spectrum", "seed", "length", "wavelengths", "components"],
-        )
-        .rhai()?;
-        let spec = Spectrum::parse(&o.req_str("spectrum").rhai()?).rhai()?;
-        let seed = index(o.req("seed").rhai()?, "irregularity: 'seed'").rhai()? as u64;
-        let length = o.req_pos("length").rhai()?;
-        let wl = match o.get("wavelengths") {
-            None => [1.0, 150.0],
-            Some(v) => super::opts::vec_n::<2>(v, "irregularity: 'wavelengths'").rhai()?,
-        };
-        let mut irr = Irregularity::generate(spec, seed, length, wl).rhai()?;
-        if let Some(v) = o.get("components") {
-            let names = v.clone().into_typed_array::<String>().map_err(|_| {
-                Error::input(format!(
-                    "irregularity: 'components' must be an array of names from {}",
-                    COMPONENTS.join(", ")
-                ))
-            });
-            let mut keep = Vec::new();
-            for n in names.rhai()? {
-                let i = COMPONENTS.iter().position(|&c| c == n).ok_or_else(|| {
-                    Error::input(format!(
-                        "irregularity: unknown component '{n}'; known: {}",
-                        COMPONENTS.join(", ")
-                    ))
-                });
-                keep.push(i.rhai()?);
-            }
-            irr.keep_only(&keep);
-        }
-        Ok(Arc::new(irr))
+        irregularity_of(&m).rhai()
     });
 
     api.reg(

@@ -99,6 +99,8 @@ pub struct RunOptions {
     pub limits: Limits,
     /// Folders besides the script's and the stdlib that `import` may load from.
     pub allow_import: Vec<PathBuf>,
+    /// The share of every sweep this run does (`--shard i/n`).
+    pub shard: Option<crate::results::table::Shard>,
 }
 
 /// Run the script at `path` as `opts` say; a `--set` the script never read is warned
@@ -128,6 +130,7 @@ pub fn run_file(path: &Path, opts: &RunOptions) -> Result<(), ScriptError> {
     let mut env = ScriptEnv::new(out_dir, path.parent().map(Path::to_path_buf)).with_args(args);
     env.limits = opts.limits;
     env.allow_import = opts.allow_import.clone();
+    env.shard = opts.shard;
     let result = run_source(&name, &src, env.clone());
     let unread = env.args.unread();
     if !unread.is_empty() {

@@ -41,13 +41,17 @@ impl State {
         }
     }
 
+    /// Does the state hold every node and element of `model`?
+    pub fn covers(&self, model: &Model) -> bool {
+        self.u.len() == model.nodes.len()
+            && self.elements.len() == model.elements.len()
+            && self.applied.len() == model.nodes.len()
+    }
+
     /// Bring a state made for a smaller model up to `model` (nodes and elements added since
     /// start undeformed).
     pub fn extend_to(&mut self, model: &Model) {
-        if self.u.len() == model.nodes.len()
-            && self.elements.len() == model.elements.len()
-            && self.applied.len() == model.nodes.len()
-        {
+        if self.covers(model) {
             return;
         }
         let fresh = State::undeformed(model);
