@@ -125,3 +125,16 @@ fn a_failing_case_and_bad_sweep_options_are_named() {
         "{e}"
     );
 }
+
+/// Requirement: a closure's captured variables are each case's own copies, so cases side
+/// by side neither collide on them nor change them for each other or for the script.
+#[test]
+fn each_case_gets_its_own_copy_of_the_captured_variables() {
+    let src = r#"
+let seen = [0];
+let t = sweep([1, 2, 3, 4, 5, 6, 7, 8], |v| { seen.push(v); for i in 0..2000 { seen[0] += 1; } seen.len() }, #{ threads: 2 });
+if t.column("result") != [2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 2.0] { throw `lengths ${t.column("result")}`; }
+if seen != [0] { throw `the script's array changed: ${seen}`; }
+"#;
+    run("captured", src).unwrap();
+}

@@ -254,6 +254,12 @@ fn sweep(
         .enumerate()
         .map(|(k, c)| case_columns(c, k))
         .collect::<Result<_>>()?;
+    // A closure's captured variables are shared values that Rhai locks while it uses them,
+    // so cases side by side would collide on them: each case gets its own copies (and a
+    // case that changes one changes its copy only).
+    let mut run = run.clone();
+    let captured: Vec<Dynamic> = run.iter_curry().map(Dynamic::flatten_clone).collect();
+    run.set_curry(captured);
     run_cases("sweep", cases.len(), env, threads, |k| {
         let v: Dynamic = run
             .call_within_context(ctx, (cases[k].clone(),))

@@ -284,6 +284,15 @@ fn options(map: &Map, env: &ScriptEnv) -> Result<(TransientOptions, RecordSpec)>
 
 fn run(m: &ModelRef, map: &Map, env: &ScriptEnv) -> Result<HistoryRef> {
     let (opts, spec) = options(map, env)?;
+    {
+        // runs of one model in a sweep's cases go side by side
+        let s = m.read();
+        if s.state.covers(&s.model) {
+            return Ok(HistoryRef(Arc::new(transient(
+                &s.model, &s.state, &opts, &spec,
+            )?)));
+        }
+    }
     let mut s = m.write();
     let Session { model, state } = &mut *s;
     state.extend_to(model);
