@@ -71,6 +71,20 @@ enum Command {
     Doc,
 }
 
+/// SIGINT, SIGTERM or SIGHUP during a script run: the running analysis stops at its next
+/// check (its output folder's lock and finished files intact) and the run ends with 130; a
+/// second signal ends it at once.
+fn on_signal() {
+    if stayrail::interrupt::requested() {
+        eprintln!("stayrail: a second signal, ending now");
+        std::process::exit(130);
+    }
+    stayrail::interrupt::request();
+    eprintln!(
+        "stayrail: signal received, stopping at the next check (a second one ends the run at once)"
+    );
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -109,11 +123,19 @@ fn main() -> ExitCode {
                 allow_import,
                 shard,
             };
+            if let Err(e) = ctrlc::set_handler(on_signal) {
+                eprintln!("warning: a signal will end the run without a word: {e}");
+            }
             match stayrail::script::run::run_file(&file, &opts) {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
                     eprintln!("{e}");
-                    ExitCode::FAILURE
+                    if stayrail::interrupt::requested() {
+                        // as a shell reports a run ended by SIGINT
+                        ExitCode::from(130)
+                    } else {
+                        ExitCode::FAILURE
+                    }
                 }
             }
         }

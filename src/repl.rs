@@ -22,6 +22,7 @@ use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Rhai keywords and built-in statements offered by Tab completion.
 #[rustfmt::skip]
@@ -405,7 +406,15 @@ fn history_path() -> Option<PathBuf> {
 
 /// SIGINT outside the line editor (while an input runs): ask the analysis to stop; a second
 /// Ctrl-C before it has stopped quits, for code that never checks the flag.
+/// Is an input being evaluated (so that a signal stops it rather than the session)?
+static EVALUATING: AtomicBool = AtomicBool::new(false);
+
 fn on_ctrl_c() {
+    // while the editor waits for a line it takes Ctrl-C itself, so a signal that reaches
+    // here then is a SIGTERM or SIGHUP: end the session
+    if !EVALUATING.load(Ordering::SeqCst) {
+        std::process::exit(130);
+    }
     if interrupt::requested() {
         eprintln!("\nstayrail: second Ctrl-C, quitting");
         std::process::exit(130);
@@ -487,7 +496,10 @@ pub fn run() -> ExitCode {
             }
         }
         interrupt::clear();
-        match session.eval(&src) {
+        EVALUATING.store(true, Ordering::SeqCst);
+        let result = session.eval(&src);
+        EVALUATING.store(false, Ordering::SeqCst);
+        match result {
             Ok(v) => {
                 if let Some(s) = session.show(&v) {
                     println!("{s}");

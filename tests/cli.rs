@@ -528,3 +528,51 @@ fn four_shards_merge_into_the_single_runs_tables() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Requirement: SIGTERM (a scheduler's cancel) or SIGINT during a batch run stops the
+/// script at its next check, says so, and ends the run with 130, not silently.
+#[test]
+fn a_signal_stops_a_batch_run_with_a_message_and_130() {
+    use std::io::{BufRead, BufReader};
+    let dir = scratch("signal");
+    std::fs::write(
+        dir.join("long.rhai"),
+        "print(\"started\");\nlet i = 0;\nloop { i += 1; }\n",
+    )
+    .unwrap();
+    for signal in ["-TERM", "-INT"] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+            .args(["run", "long.rhai"])
+            .current_dir(&dir)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .unwrap();
+        assert_eq!(line, "started\n");
+        let pid = child.id().to_string();
+        let killed = Command::new("kill").args([signal, &pid]).status().unwrap();
+        assert!(killed.success());
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(130), "{signal}");
+        // the line and column are wherever the script was (the loop, or its set-up)
+        let err = text(&out.stderr);
+        let (said, located) = err.split_once('\n').unwrap();
+        assert_eq!(
+            said,
+            "stayrail: signal received, stopping at the next check (a second one ends the run at once)",
+        );
+        assert!(
+            ["long.rhai:2:", "long.rhai:3:"]
+                .iter()
+                .any(|l| located.starts_with(l)),
+            "{err}"
+        );
+        assert!(located.ends_with(": interrupted by the user\n"), "{err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

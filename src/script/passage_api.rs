@@ -194,9 +194,10 @@ fn stats_map(p: &Passage) -> Map {
     out
 }
 
-/// An example: one car over a 20 m simply supported beam that carries the wheels directly.
-macro_rules! example {
-    ($tail:literal) => {
+/// The model of the examples: one car over a 20 m simply supported beam that carries the
+/// wheels directly (`m`, its nodes `n`, the train `tr`).
+macro_rules! beam_and_car {
+    () => {
         concat!(
             "import \"vehicles\" as lib;\nlet m = model();\n",
             "let c = material(#{ e: 3.4e10, rho: 2500 });\n",
@@ -205,6 +206,16 @@ macro_rules! example {
             "for i in 0..10 { m.beam(n[i], n[i + 1], c, s); }\n",
             "m.fix(n[0], \"x y z rx\");\nm.fix(n[10], \"y z\");\nm.gravity(9.81);\nm.statics();\n",
             "let tr = train([lib::hs_car()]);\n",
+        )
+    };
+}
+pub(super) use beam_and_car;
+
+/// An example: a passage of the examples' car over their beam.
+macro_rules! example {
+    ($tail:literal) => {
+        concat!(
+            beam_and_car!(),
             "let p = m.passage(tr, #{ rails: [n, n], speed: 30.0, dt: 0.002, duration: 0.1,\n",
             "                        record: #{ nodes: [n[5]] } });\n",
             $tail

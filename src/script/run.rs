@@ -49,6 +49,8 @@ pub fn innermost(err: &EvalAltResult) -> (Position, String) {
             }
         }
         EvalAltResult::ErrorRuntime(v, pos) => (*pos, v.to_string()),
+        // the progress hook's reason (Ctrl-C, a signal)
+        EvalAltResult::ErrorTerminated(v, pos) if v.is_string() => (*pos, v.to_string()),
         other => {
             let pos = other.position();
             let mut m = other.to_string();

@@ -470,17 +470,11 @@ const SWEEP_EXAMPLE: &str = r#"let t = sweep([#{ k: 1.0 }, #{ k: 2.0 }, #{ k: 3.
 print(t.column("square"));
 t.save_csv("squares.csv");"#;
 
-/// One car over a beam at two speeds, for the examples.
+/// The examples' car over their beam at two speeds.
 macro_rules! passage_example {
     ($tail:literal) => {
         concat!(
-            "import \"vehicles\" as lib;\nlet m = model();\n",
-            "let c = material(#{ e: 3.4e10, rho: 2500 });\n",
-            "let s = section(#{ a: 4.0, iy: 2.0, iz: 8.0, j: 3.0 });\nlet n = [];\n",
-            "for i in 0..=10 { n.push(m.node(i * 2.0, 0, 0)); }\n",
-            "for i in 0..10 { m.beam(n[i], n[i + 1], c, s); }\n",
-            "m.fix(n[0], \"x y z rx\");\nm.fix(n[10], \"y z\");\nm.gravity(9.81);\nm.statics();\n",
-            "let tr = train([lib::hs_car()]);\n",
+            passage_api::beam_and_car!(),
             "let t = m.passage_sweep(tr, #{ rails: [n, n], speeds: [20.0, 30.0], dt: 0.002,\n",
             "                               duration: 0.05, record: #{ nodes: [n[5]] } });\n",
             $tail
