@@ -98,21 +98,57 @@ fn node_attached_to_nothing_is_named() {
 #[test]
 fn runs_too_large_to_record_fail_before_they_start() {
     let e = error_of(&format!(
-        "{PRELUDE}m.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.transient(#{{ dt: 0.001, duration: 1e7, record: #{{ nodes: [b] }} }});"
+        "{PRELUDE}m.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.transient(#{{ dt: 0.001, duration: 5e4, record: #{{ nodes: [a, b, a, b] }} }});"
     ));
-    // 10¹⁰ steps and the start, each a record of time and node b's 18 values
+    // 5·10⁷ steps and the start, each a record of time and 4 × 18 node values
+    let gb = (5e7 + 1.0) * 73.0 * 22.0 / 1e9;
     assert_eq!(
         e,
-        "bad.rhai:8:3: transient: this run would write about 4180 GB of records (10000000001 records of 19 values) to its CSV file, more than 64 GB: record fewer nodes or cables, less often, or a shorter run"
+        format!("bad.rhai:8:3: transient: this run would write about {gb:.0} GB of records (50000001 records of 73 values) to its CSV file, more than 64 GB: record fewer nodes or cables, less often, or a shorter run")
     );
-    // 10⁹ m at 20 m/s recorded every 2 ms (the default): 2.5·10¹⁰ records of time, front,
-    // P and Q of 8 wheels and 2 body accelerations, 8 bytes each
+    // 10⁶ m at 20 m/s recorded every 1 ms: 5·10⁷ records of time, front, P and Q of 16
+    // wheels and 4 body accelerations, 8 bytes each
     let e = error_of(
         r#"import "vehicles" as lib;
-train([lib::c80()]).run(#{ speed: 20.0, distance: 1e9, dt: 0.001 })"#,
+train([lib::c80(), lib::c80()]).run(#{ speed: 20.0, distance: 1e6, dt: 0.001, record_dt: 0.001 })"#,
     );
+    let gb = (5e7 + 1.0) * 38.0 * 8.0 / 1e9;
     assert_eq!(
         e,
-        "bad.rhai:2:21: run: this run would hold about 4000 GB of train records in memory (25000000001 records of 20 values), more than 8 GB: record less often (record_dt) or a shorter run"
+        format!("bad.rhai:2:33: run: this run would hold about {gb:.0} GB of train records in memory (50000001 records of 38 values), more than 8 GB: record less often (record_dt) or a shorter run")
+    );
+}
+
+/// Requirement: a run of absurdly many steps (a mistyped dt) fails before it starts, with
+/// the step count; found by the fuzzer, where `dt: 1e-12` ran on for good.
+#[test]
+fn runs_of_too_many_steps_fail_before_they_start() {
+    let e = error_of(
+        r#"import "vehicles" as lib;
+train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 1e-12 })"#,
+    );
+    let steps = 3.0 / 30.0 / 1e-12;
+    assert_eq!(
+        e,
+        format!("bad.rhai:2:24: run: this run would take {steps:.3e} steps of 0.000000000001 s (0.1 s), more than the 1e8 a run may take: use a larger dt or a shorter run")
+    );
+    let e = error_of(&format!(
+        "{PRELUDE}m.fix(a, \"all\");\nm.beam(a, b, steel, s);\nm.transient(#{{ dt: 0.001, duration: 1e7 }});"
+    ));
+    assert_eq!(
+        e,
+        "bad.rhai:8:3: transient: this run would take 1.000e10 steps of 0.001 s (10000000 s), more than the 1e8 a run may take: use a larger dt or a shorter run"
+    );
+}
+
+/// Found by the fuzzer: an absurd approach length laid sleepers until the memory ran out.
+#[test]
+fn a_track_too_long_for_any_model_is_refused_before_it_is_laid() {
+    let e = error_of(&format!(
+        "{PRELUDE}m.beam(a, b, steel, s);\nlet t = m.track(#{{ deck: [a, b], approach: 1e300 }});"
+    ));
+    assert_eq!(
+        e,
+        "bad.rhai:7:11: track: 2.000e300 m of deck and approaches at a spacing of 0.6 m would lay 3.333e300 sleepers a rail, more than the 1000000 a model may hold; check 'approach' and 'spacing'"
     );
 }

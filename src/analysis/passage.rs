@@ -760,6 +760,7 @@ fn passage_on_pool(
             "passage: the run would last {duration} s; the train's last axle is already past the bridge (give 'start' or 'duration')"
         )));
     }
+    crate::results::check_step_count("passage", duration, opts.transient.dt)?;
     let mut tropts = opts.transient.clone();
     tropts.duration = duration.max(tropts.dt);
     tropts.moving = None;

@@ -203,6 +203,22 @@ pub fn check_record_size(
     Ok(())
 }
 
+/// Most time steps a run may plan: a 1288 m crossing at 120 km/h is 4e5 steps of 0.1 ms,
+/// so more means a mistyped `dt` or duration, which would otherwise run for years.
+pub const MAX_STEPS: f64 = 1e8;
+
+/// Refuse, before it starts, a run of `what` that would take `duration / dt` steps, more
+/// than [`MAX_STEPS`] (a `dt` that is not positive is left to the caller's own check).
+pub fn check_step_count(what: &str, duration: f64, dt: f64) -> Result<()> {
+    let steps = duration / dt;
+    if dt > 0.0 && steps > MAX_STEPS {
+        return Err(Error::input(format!(
+            "{what}: this run would take {steps:.3e} steps of {dt} s ({duration} s), more than the {MAX_STEPS:.0e} a run may take: use a larger dt or a shorter run"
+        )));
+    }
+    Ok(())
+}
+
 impl Recorder {
     /// Values of one record of `spec` on `model` (time, 18 per node, one per cable
     /// segment), for [`check_record_size`]; ids are checked by [`Recorder::new`].

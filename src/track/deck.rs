@@ -23,6 +23,9 @@ use crate::model::element::beam::Beam;
 use crate::model::{ElementDef, Material, Model, Section};
 use crate::{Error, Result};
 
+/// Most sleepers a rail may have: 600 km of track at 0.6 m, far beyond any bridge and its
+/// approaches, so that a mistyped length fails at once instead of exhausting the memory.
+const MAX_SLEEPERS: usize = 1_000_000;
 /// Rail properties; the default is the CHN60 rail (the `RailParams` of the
 /// VTCM_simulation repository, 2099193635/VTCM_simulation): 60.64 kg/m, E 2.059e11 Pa, Iy 3.217e-5 m⁴ (vertical bending),
 /// Iz 5.24e-6 m⁴. The torsion constant 2.0e-6 m⁴ is an assumption (not in the reference).
@@ -242,6 +245,14 @@ pub fn lay_track(model: &mut Model, spec: &TrackSpec) -> Result<Track> {
     let x0 = model.nodes[deck_line[0]][0];
     let x1 = model.nodes[*deck_line.last().expect("two nodes")][0];
     let snap = 0.1 * spec.spacing;
+    let sleepers = ((x1 - x0) + 2.0 * spec.approach) / spec.spacing;
+    if sleepers > MAX_SLEEPERS as f64 {
+        return Err(Error::input(format!(
+            "{ctx}: {:.3e} m of deck and approaches at a spacing of {} m would lay {sleepers:.3e} sleepers a rail, more than the {MAX_SLEEPERS} a model may hold; check 'approach' and 'spacing'",
+            (x1 - x0) + 2.0 * spec.approach,
+            spec.spacing
+        )));
+    }
     let nst = ((x1 - x0) / spec.spacing + 1e-9).floor() as usize;
     let mut stations_on_deck: Vec<(f64, usize)> = Vec::with_capacity(nst + 1);
     let mut splits: Vec<Vec<f64>> = vec![Vec::new(); beams.len()];

@@ -1,0 +1,47 @@
+//! The script-API fuzzer with a budget of its own: `cargo bench --bench fuzz -- CALLS SEED`
+//! (default 20000 calls, seed 1), then a tenth as many mutated documented examples. Prints
+//! what it did and every finding.
+
+#[path = "../tests/fuzzer/mod.rs"]
+mod fuzzer;
+
+fn main() {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let calls: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(20000);
+    let seed: u64 = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(1);
+    let out = std::env::temp_dir().join(format!("stayrail-fuzz-bench-{}", std::process::id()));
+    let r = fuzzer::run(calls, seed, &out);
+    println!(
+        "{} calls of {} functions (seed {seed}): {} values, {} errors, {} findings; slowest call {:.2} s: {}",
+        r.calls,
+        r.functions,
+        r.values,
+        r.errors,
+        r.findings.len(),
+        r.slowest.1.as_secs_f64(),
+        r.slowest.0
+    );
+    for f in &r.findings {
+        println!("{}\n    {}", f.call, f.what);
+    }
+    let e = fuzzer::run_examples(calls / 10, seed, &out);
+    println!(
+        "{} mutated examples ({} distinct): {} ran, {} errors, {} findings; slowest {:.2} s",
+        e.calls,
+        e.functions,
+        e.values,
+        e.errors,
+        e.findings.len(),
+        e.slowest.1.as_secs_f64(),
+    );
+    for f in &e.findings {
+        println!("{}\n    {}", f.call, f.what);
+    }
+    std::fs::remove_dir_all(&out).ok();
+    if !r.findings.is_empty() || !e.findings.is_empty() {
+        std::process::exit(1);
+    }
+}
