@@ -56,6 +56,15 @@ enum Command {
         /// Kubernetes Indexed Job's index.
         #[arg(long, value_name = "i/n|auto")]
         shard: Option<String>,
+        /// Minutes between checkpoints of a long transient or passage (0: none); a run
+        /// interrupted by a signal also writes one. Each goes beside the run's record file
+        /// as NAME.checkpoint.
+        #[arg(long, value_name = "MINUTES", default_value_t = 10.0)]
+        checkpoint_every: f64,
+        /// Go on from a checkpoint: the script runs again, and the run the checkpoint saved
+        /// goes on from it, as it would have without the interruption.
+        #[arg(long, value_name = "CKPT")]
+        resume: Option<PathBuf>,
     },
     /// Join the sweep tables that `run --shard` wrote in the folders DIR... into the tables
     /// a single run writes.
@@ -99,7 +108,35 @@ fn main() -> ExitCode {
             max_array,
             max_map,
             shard,
+            checkpoint_every,
+            resume,
         }) => {
+            if !(checkpoint_every >= 0.0 && checkpoint_every.is_finite()) {
+                eprintln!(
+                    "--checkpoint-every must be a number of minutes >= 0, got {checkpoint_every}"
+                );
+                return ExitCode::FAILURE;
+            }
+            // the command that goes on, for the interrupted run's message
+            let mut command = vec!["stayrail".to_string()];
+            let mut args = std::env::args().skip(1);
+            while let Some(a) = args.next() {
+                if a == "--resume" {
+                    args.next();
+                } else if !a.starts_with("--resume=") {
+                    command.push(a);
+                }
+            }
+            let settings = stayrail::analysis::checkpoint::CheckpointSettings {
+                every: (checkpoint_every > 0.0)
+                    .then(|| std::time::Duration::from_secs_f64(checkpoint_every * 60.0)),
+                resume: resume.clone(),
+                command: command.join(" "),
+            };
+            if let Err(e) = stayrail::analysis::checkpoint::configure(settings) {
+                eprintln!("{e}");
+                return ExitCode::FAILURE;
+            }
             let shard = match shard
                 .map(|s| Shard::parse(&s, |k| std::env::var(k).ok()))
                 .transpose()
@@ -127,7 +164,16 @@ fn main() -> ExitCode {
                 eprintln!("warning: a signal will end the run without a word: {e}");
             }
             match stayrail::script::run::run_file(&file, &opts) {
-                Ok(()) => ExitCode::SUCCESS,
+                Ok(()) => match stayrail::analysis::checkpoint::unused_resume() {
+                    Some(p) => {
+                        eprintln!(
+                            "checkpoint {}: the script ended without reaching the run it saved; nothing went on from it",
+                            p.display()
+                        );
+                        ExitCode::FAILURE
+                    }
+                    None => ExitCode::SUCCESS,
+                },
                 Err(e) => {
                     eprintln!("{e}");
                     if stayrail::interrupt::requested() {

@@ -2,8 +2,10 @@
 //! (temporary file, then rename), so an interrupted run never leaves a truncated result.
 
 use crate::{Error, Result};
+use std::collections::VecDeque;
 use std::path::{Component, Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Resolve `file` (relative, as a script gives it) inside `out_dir`, refusing absolute
 /// paths and `..` so that a script cannot write outside its output folder.
@@ -37,14 +39,52 @@ pub fn resolve(out_dir: &Path, file: &str) -> Result<PathBuf> {
 /// A default file name `{stem}_N.csv` in `out_dir` that no earlier or running run holds:
 /// the next N of `counter` whose file does not exist and is not being written (no
 /// `.{stem}_N.csv.*.partial` beside it), so that default names never replace results.
+///
+/// A run resumed from a checkpoint takes, in order, the names the run it goes on chose
+/// ([`replay_names`]): it is that run continued, and rewrites its files.
 pub fn unused_name(out_dir: &Path, stem: &str, counter: &AtomicUsize) -> String {
-    let partials = partials(out_dir);
-    loop {
-        let name = format!("{stem}_{}.csv", counter.fetch_add(1, Ordering::SeqCst) + 1);
-        if !out_dir.join(&name).exists() && !partials.iter().any(|p| p.target == name) {
-            return name;
+    let replayed = REPLAY.lock().unwrap_or_else(|e| e.into_inner()).pop_front();
+    let name = match replayed {
+        Some(name) => {
+            if let Some(n) = name
+                .strip_prefix(&format!("{stem}_"))
+                .and_then(|r| r.strip_suffix(".csv"))
+                .and_then(|n| n.parse::<usize>().ok())
+            {
+                counter.fetch_max(n, Ordering::SeqCst);
+            }
+            name
         }
-    }
+        None => {
+            let partials = partials(out_dir);
+            loop {
+                let name = format!("{stem}_{}.csv", counter.fetch_add(1, Ordering::SeqCst) + 1);
+                if !out_dir.join(&name).exists() && !partials.iter().any(|p| p.target == name) {
+                    break name;
+                }
+            }
+        }
+    };
+    CHOSEN
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(name.clone());
+    name
+}
+
+/// Default names chosen so far in this process, in order (a checkpoint keeps them).
+static CHOSEN: Mutex<Vec<String>> = Mutex::new(Vec::new());
+/// Default names still to be given again, in order, to a resumed run.
+static REPLAY: Mutex<VecDeque<String>> = Mutex::new(VecDeque::new());
+
+/// The default names chosen so far in this process, in order.
+pub(crate) fn chosen_names() -> Vec<String> {
+    CHOSEN.lock().unwrap_or_else(|e| e.into_inner()).clone()
+}
+
+/// Give `names` again, in order, as the next default names (a resumed run's).
+pub(crate) fn replay_names(names: Vec<String>) {
+    *REPLAY.lock().unwrap_or_else(|e| e.into_inner()) = names.into();
 }
 
 /// A temporary file in an output folder ([`tmp_path`]).

@@ -576,3 +576,184 @@ fn a_signal_stops_a_batch_run_with_a_message_and_130() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A script with a long transient (30000 steps, an HHT integrator and a MECS cable) and then
+/// a passage of two cars over an irregular track, printing results of both.
+const CHECKPOINTED: &str = r#"import "vehicles" as lib;
+let m = model();
+let c = material(#{ e: 3.4e10, rho: 2500 });
+let s = section(#{ a: 4.0, iy: 2.0, iz: 8.0, j: 3.0 });
+let n = [];
+for i in 0..=20 { n.push(m.node(i * 2.0, 0, 0)); }
+for i in 0..20 { m.beam(n[i], n[i + 1], c, s); }
+m.fix(n[0], "x y z rx");
+m.fix(n[20], "y z");
+let top = m.node(20.0, 0.0, 15.0);
+m.fix(top, "all");
+let cb = m.cable(top, n[10], #{ e: 1.95e11, area: 0.002, tension: 2.0e5, segments: 6 });
+m.gravity(9.81);
+m.statics();
+let h = m.transient(#{ dt: 0.0001, duration: 3.0, alpha: -0.05, record: #{ cables: [cb] },
+    loads: [#{ node: n[5], dof: "uz", times: [0.0, 0.1, 0.5], values: [0.0, -1e5, -1e5] }] });
+print(h.peak(n[5], "uz"));
+let p = m.passage(train([lib::hs_car(), lib::hs_car()]), #{ rails: [n, n], speed: 30.0, dt: 0.001,
+    alpha: -0.05, irregularity: irregularity(#{ spectrum: "fra5", seed: 3, length: 300.0 }),
+    record: #{ nodes: [n[10]], cables: [cb] } });
+let s = p.stats();
+s.remove("wall_time");
+print(s);
+print(p.bridge().peak(n[10], "uz"));
+let r = p.train();
+print(r.max("Q/P"));
+print(r.sperling(1, "vertical"));
+r.save_csv("train.csv");
+"#;
+
+/// Wait until `file` exists (a run's first checkpoint), at most a minute.
+fn wait_for(file: &Path) {
+    for _ in 0..3000 {
+        if file.exists() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    panic!("{} never appeared", file.display());
+}
+
+/// The files of `dir` with their contents, sorted by name (the lock, which holds the
+/// process id, left out).
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.file_name() != ".stayrail.lock")
+        .map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            (name, std::fs::read(e.path()).unwrap())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+/// Requirement (issue 16 §3): a batch run stopped part-way — by SIGTERM in its passage,
+/// which then writes a checkpoint and says where, or by SIGKILL in its transient, after a
+/// periodic checkpoint — goes on with `--resume CKPT` and ends with exactly (byte for byte)
+/// the files and printed results of the run that was never stopped; the checkpoint and
+/// the stopped run's unfinished records are gone afterwards.
+#[test]
+fn a_run_stopped_part_way_resumes_to_the_uninterrupted_runs_results() {
+    let dir = scratch("resume");
+    std::fs::write(dir.join("s.rhai"), CHECKPOINTED).unwrap();
+    let full = stayrail(&dir, &["run", "s.rhai", "--out", "full"], "");
+    assert!(full.status.success(), "{}", text(&full.stderr));
+    let expect = contents(&dir.join("full"));
+    let names: Vec<&str> = expect.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["passage_2.csv", "train.csv", "transient_1.csv"]);
+    for (signal, ckpt) in [
+        ("-TERM", "passage_2.checkpoint"),
+        ("-KILL", "transient_1.checkpoint"),
+    ] {
+        let out = format!("cut{signal}");
+        let child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+            .args([
+                "run",
+                "s.rhai",
+                "--out",
+                &out,
+                "--checkpoint-every",
+                "0.005",
+            ])
+            .current_dir(&dir)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let ckpt_path = dir.join(&out).join(ckpt);
+        wait_for(&ckpt_path);
+        let pid = child.id().to_string();
+        assert!(Command::new("kill")
+            .args([signal, &pid])
+            .status()
+            .unwrap()
+            .success());
+        let cut = child.wait_with_output().unwrap();
+        let err = text(&cut.stderr);
+        if signal == "-TERM" {
+            assert_eq!(cut.status.code(), Some(130), "{err}");
+            let said = err
+                .lines()
+                .find(|l| l.starts_with("stayrail: passage checkpoint at t = "))
+                .unwrap_or_else(|| panic!("{err}"));
+            assert!(
+                said.ends_with(&format!(
+                    " written to {out}/{ckpt}; go on with: stayrail run s.rhai --out {out} --checkpoint-every 0.005 --resume {out}/{ckpt}"
+                )),
+                "{said}"
+            );
+        } else {
+            assert_eq!(cut.status.code(), None, "{err}");
+        }
+        let ckpt_arg = format!("{out}/{ckpt}");
+        if signal == "-TERM" {
+            std::fs::copy(&ckpt_path, dir.join("spare.checkpoint")).unwrap();
+        }
+        let resumed = stayrail(
+            &dir,
+            &["run", "s.rhai", "--out", &out, "--resume", &ckpt_arg],
+            "",
+        );
+        let err = text(&resumed.stderr);
+        assert!(resumed.status.success(), "{err}");
+        assert!(
+            err.contains(": going on from the checkpoint at t = "),
+            "{err}"
+        );
+        assert!(!err.contains("unfinished output"), "{err}");
+        assert_eq!(text(&resumed.stdout), text(&full.stdout), "{signal}");
+        assert!(
+            contents(&dir.join(&out)) == expect,
+            "{signal}: the files differ"
+        );
+    }
+    // Requirement: a checkpoint is refused, naming why, where the script's run differs
+    // from the saved one, where the file is no checkpoint, and where the script never
+    // reaches the saved run.
+    let changed = CHECKPOINTED.replace("area: 0.002", "area: 0.003");
+    std::fs::write(dir.join("changed.rhai"), changed).unwrap();
+    let args = [
+        "run",
+        "changed.rhai",
+        "--out",
+        "x",
+        "--resume",
+        "spare.checkpoint",
+    ];
+    let out = stayrail(&dir, &args, "");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr).lines().last().unwrap(),
+        "changed.rhai:18:11: checkpoint spare.checkpoint: it is of the script's 2nd passage (2847 steps), but the script's run there is a passage of 2847 steps with another model, train or options: the script, its arguments or its data changed since; run without --resume"
+    );
+    std::fs::write(dir.join("none.rhai"), "print(1);").unwrap();
+    let out = stayrail(
+        &dir,
+        &["run", "none.rhai", "--resume", "spare.checkpoint"],
+        "",
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        text(&out.stderr),
+        "checkpoint spare.checkpoint: the script ended without reaching the run it saved; nothing went on from it\n"
+    );
+    let out = stayrail(&dir, &["run", "none.rhai", "--resume", "s.rhai"], "");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).starts_with("checkpoint s.rhai: not a checkpoint ("),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -3,6 +3,7 @@
 //! train–track–bridge coupling, which joins them with [`crate::train`], [`crate::track`]
 //! and [`crate::contact`]. Nothing below depends on this layer.
 
+pub mod checkpoint;
 pub mod checks;
 pub mod passage;
 pub mod transient;

@@ -50,6 +50,7 @@
 //! wheel loads, the vehicles rest again on the deflected rails, and so on until the wheel
 //! loads change by less than the tolerance. The run then starts with zero accelerations.
 
+use super::checkpoint::{self, Checkpointer};
 use crate::contact::{ContactModel, RailState};
 use crate::model::Model;
 use crate::results::{History, Progress, RecordSpec, Recorder, RunStats, Stop};
@@ -203,6 +204,7 @@ const IQN_REUSE: usize = 4;
 // still stalls the passage stops — or, with `accept_stalls`, the step is accepted with the
 // last trial's forces and becomes a warning of the result.
 /// The train on the rails: the [`Interaction`] that the bridge's Newmark iterates with.
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct TrainOnRails {
     lines: [BeamLine; 2],
     /// x of each line's first node (line coordinate s = x − origin).
@@ -700,6 +702,25 @@ impl Interaction for TrainOnRails {
     }
 }
 
+/// A passage's own part of a checkpoint: the train on the rails (vehicles, contacts and the
+/// coupling's memory), the train's records and safety monitor, and the run's counters.
+#[derive(serde::Deserialize)]
+struct PassageMemory {
+    coupling: TrainOnRails,
+    train: TrainRecorder,
+    balance: f64,
+    recorded: f64,
+}
+
+/// [`PassageMemory`] as written (borrowed).
+#[derive(serde::Serialize)]
+struct PassageMemoryRef<'a> {
+    coupling: &'a TrainOnRails,
+    train: &'a TrainRecorder,
+    balance: f64,
+    recorded: f64,
+}
+
 /// Run `train` over `rails` of `model` from the state `start` (usually the self-weight
 /// state), recording the bridge as `record` asks and the train's histories. A step that
 /// does not converge, even in sub-steps, ends the run early: the passage then holds every
@@ -793,12 +814,51 @@ fn passage_on_pool(
         nm.asm.neq(),
         train.vehicles.len()
     ));
-    rec.record(&nm.asm, &ts)?;
-    trec.record(&coupling.train, 0.0, front0);
+    let fingerprint = || {
+        checkpoint::fingerprint(&[
+            &|b| checkpoint::bytes_of(model, b),
+            &|b| checkpoint::bytes_of(start, b),
+            &|b| b.extend(format!("{rails:?}{train:?}{opts:?}{record:?}").bytes()),
+        ])
+    };
+    let mut ckpt = Checkpointer::new("passage", &record.file, fingerprint, steps);
+    if ckpt.active() {
+        nm.poll_between_steps();
+    }
     let mut balance = 0.0f64;
     let mut recorded = ts.time;
+    match ckpt.resume::<PassageMemory>()? {
+        Some(saved) => {
+            nm.restore(&saved.ts, saved.newmark)?;
+            rec.restore(saved.records)?;
+            ts = saved.ts;
+            coupling = saved.extra.coupling;
+            trec = saved.extra.train;
+            balance = saved.extra.balance;
+            recorded = saved.extra.recorded;
+            progress.stage(&format!(
+                "passage: going on from the checkpoint at t = {} s (step {} of {steps})",
+                ts.time, ts.step
+            ));
+        }
+        None => {
+            rec.record(&nm.asm, &ts)?;
+            trec.record(&coupling.train, 0.0, front0);
+        }
+    }
     let mut stop = None;
-    for n in 1..=steps {
+    for n in ts.step + 1..=steps {
+        if ckpt.due() {
+            let records = rec.memory()?;
+            let extra = PassageMemoryRef {
+                coupling: &coupling,
+                train: &trec,
+                balance,
+                recorded,
+            };
+            ckpt.write(&ts, nm.memory(), records, extra)?;
+            crate::interrupt::check()?;
+        }
         let result = nm.step_coupled(&mut ts, &mut coupling);
         match Stop::after(result, "passage", &ts, steps) {
             Ok(None) => {}
@@ -863,6 +923,7 @@ fn passage_on_pool(
         .finish(nm.stats, ts)?
         .with_warnings(warnings)
         .with_stop(stop);
+    ckpt.finish();
     Ok(Passage {
         bridge,
         train: trec.finish(),

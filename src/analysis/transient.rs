@@ -1,6 +1,7 @@
 //! A transient analysis from end to end: the integrator stepped over the duration, the
 //! recorder streaming its records, progress on stderr, and the warnings of the run.
 
+use super::checkpoint::{self, Checkpointer};
 use crate::model::Model;
 use crate::results::{check_record_size, History, Progress, RecordSpec, Recorder, Stop};
 use crate::solve::newmark::{Newmark, TransientOptions};
@@ -45,10 +46,38 @@ fn transient_on_pool(
         opts.dt,
         nm.asm.neq()
     ));
-    rec.record(&nm.asm, &ts)?;
+    let fingerprint = || {
+        checkpoint::fingerprint(&[
+            &|b| checkpoint::bytes_of(model, b),
+            &|b| checkpoint::bytes_of(start, b),
+            &|b| b.extend(format!("{opts:?}{record:?}").bytes()),
+        ])
+    };
+    let mut ckpt = Checkpointer::new("transient", &record.file, fingerprint, steps);
+    if ckpt.active() {
+        nm.poll_between_steps();
+    }
     let mut recorded = ts.time;
+    match ckpt.resume::<()>()? {
+        Some(saved) => {
+            nm.restore(&saved.ts, saved.newmark)?;
+            rec.restore(saved.records)?;
+            ts = saved.ts;
+            recorded = ts.time;
+            progress.stage(&format!(
+                "transient: going on from the checkpoint at t = {} s (step {} of {steps})",
+                ts.time, ts.step
+            ));
+        }
+        None => rec.record(&nm.asm, &ts)?,
+    }
     let mut stop = None;
-    for _ in 0..steps {
+    while ts.step < steps {
+        if ckpt.due() {
+            let records = rec.memory()?;
+            ckpt.write(&ts, nm.memory(), records, ())?;
+            crate::interrupt::check()?;
+        }
         let result = nm.step(&mut ts);
         match Stop::after(result, "transient", &ts, steps) {
             Ok(None) => {}
@@ -86,8 +115,7 @@ fn transient_on_pool(
     if let Some(s) = &stop {
         eprintln!("warning: {s}");
     }
-    Ok(rec
-        .finish(nm.stats, ts)?
-        .with_warnings(warnings)
-        .with_stop(stop))
+    let history = rec.finish(nm.stats, ts)?;
+    ckpt.finish();
+    Ok(history.with_warnings(warnings).with_stop(stop))
 }

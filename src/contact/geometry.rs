@@ -93,7 +93,7 @@ impl Default for ContactParams {
 }
 
 /// A contact model ready to evaluate: wheel and rail profiles prepared as tables.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct ContactModel {
     /// Parameters.
     pub params: ContactParams,

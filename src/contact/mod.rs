@@ -19,7 +19,7 @@ pub use geometry::{ContactModel, ContactParams, HertzConstant};
 /// The state of the rail under one wheel, in track axes: displacement of the rail-head
 /// reference point (crown centre) laterally and vertically, roll of the rail section about
 /// +x, and their rates. On a rigid track it is the irregularity.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RailState {
     /// Lateral displacement, m (+y, to the left).
     pub y: f64,
@@ -36,7 +36,7 @@ pub struct RailState {
 }
 
 /// One contact patch: where it is and the force the rail applies to the wheel there.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactPatch {
     /// In contact (penetration > 0)?
     pub active: bool,
@@ -65,7 +65,7 @@ pub struct ContactPatch {
 
 /// The contact of one wheel: a tread patch and a flange patch (two-point contact when
 /// both are active).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WheelContact {
     /// Tread patch, then flange patch.
     pub patches: [ContactPatch; 2],

@@ -148,6 +148,19 @@ fn node_motion(asm: &Assembler, ts: &TransientState, n: usize) -> [[f64; 6]; 3] 
     out
 }
 
+/// Where a run's records stood at a checkpoint: the file it was writing, its length then,
+/// and the envelopes so far.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct RecordsMemory {
+    /// The final name of the record file.
+    pub file: PathBuf,
+    /// The temporary file the rows were streamed to.
+    pub partial: PathBuf,
+    /// Its length at the checkpoint.
+    pub bytes: u64,
+    envelope: Envelope,
+}
+
 /// Streams records to disk during a run and keeps the envelopes.
 pub struct Recorder {
     out: BufWriter<std::fs::File>,
@@ -339,6 +352,59 @@ impl Recorder {
             writeln!(self.out)
         })();
         res.map_err(|e| self.io(e))
+    }
+
+    /// Flush the records so far and say where they are and how long ([`RecordsMemory`]),
+    /// for a checkpoint.
+    pub(crate) fn memory(&mut self) -> Result<RecordsMemory> {
+        self.out.flush().map_err(|e| self.io(e))?;
+        let bytes = self.out.get_ref().metadata().map_err(|e| self.io(e))?.len();
+        Ok(RecordsMemory {
+            file: self.file.clone(),
+            partial: self.tmp.clone(),
+            bytes,
+            envelope: self.envelope.clone(),
+        })
+    }
+
+    /// Go on from the records a checkpoint names: their first `bytes` bytes (the header
+    /// and the rows up to it) replace this recorder's file, and the envelopes are theirs.
+    pub(crate) fn restore(&mut self, saved: RecordsMemory) -> Result<()> {
+        use std::io::{Read, Seek};
+        if saved.file != self.file || saved.envelope.min.len() != self.envelope.min.len() {
+            return Err(Error::input(format!(
+                "checkpoint: it was saved recording to {} with {} nodes, this run records to {} with {}",
+                saved.file.display(),
+                saved.envelope.min.len(),
+                self.file.display(),
+                self.envelope.min.len()
+            )));
+        }
+        let missing = |why: String| {
+            Error::input(format!(
+                "checkpoint: the records written before it, {}, {why}; the run cannot go on from it (run without --resume)",
+                saved.partial.display()
+            ))
+        };
+        let src = std::fs::File::open(&saved.partial).map_err(|e| missing(e.to_string()))?;
+        let have = src.metadata().map_err(|e| missing(e.to_string()))?.len();
+        if have < saved.bytes {
+            return Err(missing(format!(
+                "hold {have} bytes, fewer than the {} it says",
+                saved.bytes
+            )));
+        }
+        self.out.flush().map_err(|e| self.io(e))?;
+        let f = self.out.get_mut();
+        let res = (|| -> std::io::Result<()> {
+            f.set_len(0)?;
+            f.rewind()?;
+            std::io::copy(&mut src.take(saved.bytes), f)?;
+            Ok(())
+        })();
+        res.map_err(|e| self.io(e))?;
+        self.envelope = saved.envelope;
+        Ok(())
     }
 
     /// Flush, rename the file to its final name and return the history handle.
@@ -700,6 +766,12 @@ pub const BATCH_INTERVAL: f64 = 10.0;
 thread_local! {
     /// Set while a sweep's case runs on this thread: its runs show no progress of their own.
     static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Is a sweep's case running on this thread? (Its runs are not checkpointed: a sweep's
+/// cases are short, and many run at once.)
+pub(crate) fn in_sweep() -> bool {
+    QUIET.with(std::cell::Cell::get)
 }
 
 /// Run `f` with the progress display of its runs off (the cases of a sweep, which run side

@@ -121,7 +121,15 @@ pub fn run_file(path: &Path, opts: &RunOptions) -> Result<(), ScriptError> {
     let _lock = crate::output::lock_folder(out_dir).map_err(|e| ScriptError {
         message: format!("{name}: {e}"),
     })?;
+    let resumed = crate::analysis::checkpoint::resumed_records();
     for (file, pid) in crate::output::stale_partials(out_dir) {
+        // the rows that the run to resume goes on with
+        if resumed
+            .as_ref()
+            .is_some_and(|r| r.file_name() == Some(std::ffi::OsStr::new(&file)))
+        {
+            continue;
+        }
         let by = pid.map_or("an earlier run".to_string(), |p| format!("process {p}"));
         eprintln!(
             "warning: {}: unfinished output of {by}, which ended before writing it whole; \

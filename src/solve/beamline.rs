@@ -21,7 +21,7 @@ use crate::{Error, Result};
 use std::collections::HashMap;
 
 /// One element of the line.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Segment {
     nodes: [usize; 2],
     /// Does the line run from the element's second node to its first?
@@ -31,7 +31,7 @@ struct Segment {
 }
 
 /// A beam line resolved into its elements.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct BeamLine {
     segments: Vec<Segment>,
     /// Line coordinate of each node (m), starting at 0.
@@ -40,7 +40,7 @@ pub struct BeamLine {
 
 /// The interpolation at a point: `point = Σ_k C_k · q_k` with `q_k` the six global motions
 /// of element node `k` and `C_k` a 6×6 block (rows: ux uy uz rx ry rz at the point).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PointMap {
     /// The element's two nodes.
     pub nodes: [usize; 2],

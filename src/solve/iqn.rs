@@ -22,7 +22,7 @@
 //! alone. Allocation-free once the column pool has filled.
 
 /// The IQN-ILS state.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Iqn {
     n: usize,
     /// Columns (ΔR, ΔX̃, step index), oldest first.

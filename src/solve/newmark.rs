@@ -563,6 +563,24 @@ pub struct Newmark<'m> {
     /// The most compressed cable segment that may carry compression: (element, force,
     /// time), and when compression first appeared.
     compressed: Option<(usize, f64, f64, f64)>,
+    /// Whether Newton polls the interrupt flag inside a step (off when the run's loop polls
+    /// between steps, to stop at a committed state it can checkpoint).
+    poll_in_steps: bool,
+}
+
+/// What a [`Newmark`] carries from one step to the next beyond the committed
+/// [`TransientState`]: with it, a run restored at a step boundary goes on bit for bit as
+/// the run it was saved from (the kept factorisation is formed again from its matrix).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub(crate) struct NewmarkMemory {
+    hist: Vec<f64>,
+    /// The matrix of the kept factorisation, if there is one.
+    keff: Option<Vec<f64>>,
+    factor_h: f64,
+    f_ref: f64,
+    t0: f64,
+    stats: RunStats,
+    compressed: Option<(usize, f64, f64, f64)>,
 }
 
 impl<'m> Newmark<'m> {
@@ -642,6 +660,7 @@ impl<'m> Newmark<'m> {
             changes: Vec::with_capacity(256),
             massless: (0, 0),
             compressed: None,
+            poll_in_steps: true,
             asm,
         };
         // Initial displacement (as an increment; rotations as spins) and velocity.
@@ -761,6 +780,60 @@ impl<'m> Newmark<'m> {
         self.asm.sym_mul(&self.damp, &ts.vel, &mut self.work);
         for q in 0..neq {
             self.hist[q] = self.work[q] - self.g[q];
+        }
+        Ok(())
+    }
+
+    /// Poll the interrupt flag only between steps (the caller's loop does), so that an
+    /// interrupted run stops at a committed state.
+    pub(crate) fn poll_between_steps(&mut self) {
+        self.poll_in_steps = false;
+    }
+
+    /// The memory to save at a step boundary ([`NewmarkMemory`]).
+    pub(crate) fn memory(&self) -> NewmarkMemory {
+        NewmarkMemory {
+            hist: self.hist.clone(),
+            keff: self.factor_h.is_finite().then(|| self.keff.clone()),
+            factor_h: self.factor_h,
+            f_ref: self.f_ref,
+            t0: self.t0,
+            stats: self.stats,
+            compressed: self.compressed,
+        }
+    }
+
+    /// Go on from `ts` and `memory`, saved together at a step boundary of a run of this
+    /// model and these options.
+    pub(crate) fn restore(&mut self, ts: &TransientState, memory: NewmarkMemory) -> Result<()> {
+        let neq = self.asm.neq();
+        if ts.vel.len() != neq
+            || memory.hist.len() != neq
+            || memory
+                .keff
+                .as_ref()
+                .is_some_and(|k| k.len() != self.keff.len())
+        {
+            return Err(Error::input(
+                "checkpoint: the saved state does not belong to this model (sizes differ)",
+            ));
+        }
+        self.committed.clone_from(&ts.state);
+        self.vel0.copy_from_slice(&ts.vel);
+        self.acc0.copy_from_slice(&ts.acc);
+        self.hist = memory.hist;
+        self.f_ref = memory.f_ref;
+        self.t0 = memory.t0;
+        self.stats = memory.stats;
+        self.compressed = memory.compressed;
+        self.factor_h = f64::NAN;
+        if let Some(k) = memory.keff {
+            self.keff = k;
+            if let Err(FactorError::Singular { eq }) = self.factor.factorize(&self.keff) {
+                let (node, dof) = self.asm.dofs.describe(eq);
+                return Err(Error::Singular { node, dof });
+            }
+            self.factor_h = memory.factor_h;
         }
         Ok(())
     }
@@ -959,7 +1032,9 @@ impl<'m> Newmark<'m> {
         // makes its own Newton corrections, and once the interaction has settled, to decide.
         let mut linear = false;
         loop {
-            crate::interrupt::check().map_err(StepFailure::Fatal)?;
+            if self.poll_in_steps {
+                crate::interrupt::check().map_err(StepFailure::Fatal)?;
+            }
             // (relative residual, force scale) when the full residual is known
             let mut known = None;
             if linear {

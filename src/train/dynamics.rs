@@ -28,7 +28,7 @@ const GAMMA: f64 = 0.5;
 pub const NWHEELS: usize = 2 * NWS;
 
 /// A vehicle in motion: matrices, committed and trial states, contact forces.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct VehicleDynamics {
     /// The vehicle.
     pub params: VehicleParams,
@@ -645,7 +645,7 @@ pub fn dof_name(i: usize) -> String {
 /// rail state under each wheel, [`TrainDynamics::trial`] advances every vehicle and leaves
 /// the wheel–rail forces in each vehicle's `contacts` (the rails receive their opposites),
 /// possibly several times per step, then [`TrainDynamics::commit`] accepts the step.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TrainDynamics {
     /// The vehicles, front first.
     pub vehicles: Vec<VehicleDynamics>,

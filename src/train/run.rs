@@ -36,7 +36,7 @@ pub struct RunOptions {
 }
 
 /// Recorded histories of a run.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct RunResult {
     /// Time of each record, s.
     pub time: Vec<f64>,
@@ -178,7 +178,7 @@ pub fn run(train: &Train, opts: &RunOptions) -> Result<RunResult> {
 
 /// Records a train's histories (wheel forces, car-body accelerations) and its peaks over
 /// every step: shared by the rigid-track run and the train–bridge passage.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct TrainRecorder {
     res: RunResult,
     safety: SafetyMonitor,

@@ -21,7 +21,7 @@ use std::f64::consts::PI;
 use std::fmt;
 
 /// Peak values over the whole run (every step, not only recorded ones).
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 pub struct Peaks {
     /// max |Q|/P over all wheels.
     pub q_over_p: f64,
@@ -36,7 +36,7 @@ pub struct Peaks {
 }
 
 /// The limits a run is checked against.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SafetyLimits {
     /// Derailment quotient Q/P of a wheel.
     pub q_over_p: f64,
@@ -76,7 +76,7 @@ impl Default for SafetyLimits {
 }
 
 /// What a warning is about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum WarningKind {
     /// A wheel left the rail (P = 0, ΔP/P = 1).
     WheelLift,
@@ -123,7 +123,7 @@ impl WarningKind {
 
 /// One warning: the first time a check failed on one wheelset (a bogie for hunting), and
 /// the worst value it reached.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Warning {
     /// What was exceeded.
     pub kind: WarningKind,
@@ -132,7 +132,7 @@ pub struct Warning {
     /// Wheelset of the vehicle (0..4, front first), or bogie (0 front, 1 rear) for hunting.
     pub wheelset: usize,
     /// Wheel side of the first exceedance ("left", "right"), where it is a wheel's.
-    pub side: Option<&'static str>,
+    pub side: Option<String>,
     /// Time of the first exceedance, s.
     pub time: f64,
     /// Value then.
@@ -161,6 +161,7 @@ impl fmt::Display for Warning {
                 self.vehicle,
                 self.wheelset,
                 self.side
+                    .as_ref()
                     .map(|s| format!(" ({s} wheel)"))
                     .unwrap_or_default()
             )
@@ -213,7 +214,7 @@ impl fmt::Display for Warning {
 }
 
 /// Second-order Butterworth low-pass (bilinear transform), one signal.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 struct LowPass {
     b: [f64; 3],
     a: [f64; 2],
@@ -248,7 +249,7 @@ impl LowPass {
 
 /// Hunting detector of one bogie: counts consecutive half-cycles of the filtered lateral
 /// acceleration whose peak reaches the limit.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 struct HuntingDetector {
     filter: LowPass,
     sign: f64,
@@ -284,7 +285,7 @@ impl HuntingDetector {
 
 /// The rms of one wheelset's lateral force over the last [`STABILITY_WINDOW`] m of track,
 /// kept as sums of H² over steps of [`STABILITY_STEP`] m.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 struct SlidingRms {
     /// Sum of H² and sample count of each of the last steps (a ring).
     steps: [(f64, usize); STABILITY_BLOCKS],
@@ -317,7 +318,7 @@ impl SlidingRms {
 }
 
 /// Checks a train's safety indices at every step, and keeps their peaks and the warnings.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SafetyMonitor {
     limits: SafetyLimits,
     /// Peaks of each vehicle.
@@ -393,7 +394,7 @@ impl SafetyMonitor {
                     kind,
                     vehicle,
                     wheelset: slot,
-                    side,
+                    side: side.map(str::to_string),
                     time: t,
                     first: value,
                     worst: (value, t),

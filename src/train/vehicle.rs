@@ -96,7 +96,7 @@ fn rigid_frame() -> f64 {
 
 /// One secondary suspension point: which bogie it joins to the car body, and the rows y, z
 /// of the car-body and bogie point Jacobians there (where the friction wedges act).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, serde::Serialize, serde::Deserialize)]
 pub struct SecondaryPoint {
     /// Bogie (1 front, 2 rear).
     pub bogie: usize,
