@@ -12,7 +12,18 @@ step into Path time series, so the domain does not change during the run).
 Only the time of ops.analyze(1, dt) is measured. Prints `ms_per_step X`.
 
     python3 benches/opensees_bridge.py target/bench-transient/bridge-1.json
+    python3 benches/opensees_bridge.py target/bench-transient/bridge-1.json --setup modified
     python3 benches/opensees_bridge.py target/bench-transient/bridge-1.json --no-rayleigh
+
+`--setup` chooses among the set-ups an OpenSees user might pick:
+- `faithful` (the default): Corotational beams, Newton, SparseSYM;
+- `modified`: Corotational beams, ModifiedNewton (the tangent formed once a step), SparseSYM,
+  the fastest set-up found that gives the same answer (KrylovNewton is as fast; UmfPack,
+  Mumps, SparseSPD and ProfileSPD are slower; `ModifiedNewton -initial` diverges, the
+  initial stiffness lacking the stays' geometric stiffness);
+- `pdelta`: the PDelta transformation with ModifiedNewton, the usual choice for speed where
+  rotations stay small; here it is faster but not the same analysis (the deck's
+  dead-load deflection is over a metre, and its midspan deflection differs by 0.7 %).
 
 `--no-rayleigh` leaves the Rayleigh damping out (a sensitivity check: OpenSees spends much
 of its step forming the initial-stiffness damping of the corotational beams).
@@ -42,7 +53,15 @@ def hermite_loads(seg, xi, p):
     return [(seg["nodes"][0], glob(f1) + glob(m1)), (seg["nodes"][1], glob(f2) + glob(m2))]
 
 
-def main(path, no_rayleigh=False):
+SETUPS = {
+    "faithful": ("Corotational", "Newton"),
+    "modified": ("Corotational", "ModifiedNewton"),
+    "pdelta": ("PDelta", "ModifiedNewton"),
+}
+
+
+def main(path, no_rayleigh=False, setup="faithful"):
+    transf, algorithm = SETUPS[setup]
     d = json.load(open(path))
     ops.wipe()
     ops.model("basic", "-ndm", 3, "-ndf", 6)
@@ -60,7 +79,7 @@ def main(path, no_rayleigh=False):
     frames = {}
     for k, b in enumerate(d["beams"]):
         tag = k + 1
-        ops.geomTransf("Corotational", tag, *b["vecxz"])
+        ops.geomTransf(transf, tag, *b["vecxz"])
         a, c = b["nodes"]
         ops.element("elasticBeamColumn", tag, a + 1, c + 1, b["A"], b["E"], b["G"], b["J"],
                     b["Iy"], b["Iz"], tag, "-mass", b["mass"], "-cMass")
@@ -100,7 +119,7 @@ def main(path, no_rayleigh=False):
     ops.numberer("RCM")
     ops.constraints("Plain")
     ops.test("NormDispIncr", d["tol_disp"], 25)
-    ops.algorithm("Newton")
+    ops.algorithm(algorithm)
     ops.integrator("Newmark", d["gamma"], d["beta"])
     ops.analysis("Transient")
     # Path segments with the element frames as built.
@@ -159,4 +178,6 @@ def main(path, no_rayleigh=False):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], "--no-rayleigh" in sys.argv[2:])
+    args = sys.argv[2:]
+    setup = args[args.index("--setup") + 1] if "--setup" in args else "faithful"
+    main(sys.argv[1], "--no-rayleigh" in args, setup)

@@ -1,14 +1,19 @@
 //! Benchmark (not a timed test): milliseconds per time step of the nonlinear transient
 //! analysis against DOF count, on a three-span MECS cable-stayed railway bridge refined to
-//! about 2,000, 8,000 and 30,000 DOFs, crossed by a train of moving axle loads, dt = 5 ms.
+//! about 2,000, 8,000, 30,000 and 75,000 DOFs, crossed by a train of moving axle loads,
+//! dt = 5 ms, on the threads `RAYON_NUM_THREADS` allows (all cores by default).
 //!
 //! The same model is exported to JSON and run by `benches/opensees_bridge.py` with
-//! openseespy (SparseSYM, Newton, Newmark average acceleration) when it is installed, so
-//! that both numbers and their ratio come from one run:
+//! openseespy (Newmark average acceleration, SparseSYM) when it is installed, in three
+//! set-ups: Corotational with Newton, Corotational with ModifiedNewton, and PDelta with
+//! ModifiedNewton (see that script). The ratio is against the faster of the set-ups that
+//! give stayrail's answer, and, apart, against the PDelta one, which does not. All
+//! numbers come from one run:
 //!
 //! ```text
-//! cargo bench --bench transient              # all three sizes
-//! cargo bench --bench transient -- 1 2       # chosen refinements (1: ~2k, 2: ~8k, 3: ~30k)
+//! cargo bench --bench transient              # the first three sizes
+//! cargo bench --bench transient -- 1 4       # chosen refinements (1: ~2k, 2: ~8k, 3: ~30k, 4: ~75k)
+//! RAYON_NUM_THREADS=1 cargo bench --bench transient   # on one thread
 //! ```
 //!
 //! Set `STAYRAIL_BENCH_OPENSEES=0` to skip the OpenSees side.
@@ -117,13 +122,14 @@ fn main() {
     let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-transient");
     std::fs::create_dir_all(&out).unwrap();
     println!(
-        "level   DOFs  steps  stayrail ms/step  iter/step  factorisations  OpenSees ms/step  ratio"
+        "level   DOFs  threads  steps  stayrail ms/step  iter/step  factorisations  OpenSees ms/step (faithful/modified/pdelta)  ratio (same answer, pdelta)"
     );
     for level in levels {
         let (dx, dz, seg, steps) = match level {
             1 => (5.0, 4.0, 5, 200),
             2 => (2.0, 2.0, 25, 100),
-            _ => (1.0, 1.0, 125, 40),
+            3 => (1.0, 1.0, 125, 40),
+            _ => (0.5, 0.5, 320, 20),
         };
         let b = bridge(dx, dz, seg);
         let mut st = State::undeformed(&b.model);
@@ -184,12 +190,17 @@ fn main() {
             steps,
             json.to_str().unwrap(),
         );
-        // (ms/step, midspan uz at the end) of the OpenSees run.
-        let peer = if opensees {
+        // (ms/step, midspan uz at the end) of the OpenSees runs: the faithful set-up and
+        // the fast one (see benches/opensees_bridge.py)
+        let peer = |extra: &[&str]| -> Option<(f64, f64)> {
+            if !opensees {
+                return None;
+            }
             let script = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/opensees_bridge.py");
             match std::process::Command::new("python3")
                 .arg(script)
                 .arg(&json)
+                .args(extra)
                 .output()
             {
                 Ok(o) if o.status.success() => {
@@ -213,23 +224,35 @@ fn main() {
                     None
                 }
             }
-        } else {
-            None
         };
-        let (peer_s, ratio_s, peer_uz) = match peer {
-            Some((p, uz)) => (
-                format!("{p:.2}"),
-                format!("{:.1}x", p / ms),
-                format!(", OpenSees {uz:.4} m"),
-            ),
-            None => ("-".into(), "-".into(), String::new()),
-        };
+        let setups = ["faithful", "modified", "pdelta"];
+        let runs: Vec<Option<(f64, f64)>> = setups.iter().map(|s| peer(&["--setup", s])).collect();
+        let cell = |r: &Option<(f64, f64)>| r.map_or("-".into(), |p| format!("{:.2}", p.0));
+        let peer_s = format!("{}/{}/{}", cell(&runs[0]), cell(&runs[1]), cell(&runs[2]));
+        // the ratio against the faster of the set-ups that give the same answer (the
+        // midspan deflection within 0.05 %), and against the PDelta one
+        let uz = ts.state.u[b.deck[b.deck.len() / 2]][2];
+        let same = |r: &Option<(f64, f64)>| r.filter(|p| (p.1 - uz).abs() <= 5e-4 * uz.abs());
+        let ratio = |p: Option<f64>| p.map_or("-".into(), |p| format!("{:.1}x", p / ms));
+        let ratio_s = ratio(
+            runs[..2]
+                .iter()
+                .filter_map(|r| same(r).map(|p| p.0))
+                .min_by(f64::total_cmp),
+        );
+        let ratio_p = ratio(runs[2].map(|p| p.0));
+        let peer_uz: String = setups
+            .iter()
+            .zip(&runs)
+            .filter_map(|(k, p)| p.map(|p| format!(", OpenSees {k} {:.4} m", p.1)))
+            .collect();
         println!(
-            "{level:>5} {:>6} {steps:>6} {ms:>17.2} {:>10.2} {:>15} {peer_s:>17} {ratio_s:>6}   (statics {t_static:.1} s; final midspan uz: stayrail {:.4} m{peer_uz})",
+            "{level:>5} {:>6} {:>8} {steps:>6} {ms:>17.2} {:>10.2} {:>15} {peer_s:>45} {ratio_s:>8} {ratio_p:>7}   (statics {t_static:.1} s; final midspan uz: stayrail {:.4} m{peer_uz})",
             s.dofs,
+            rayon::current_num_threads(),
             s.iterations as f64 / s.steps as f64,
             s.factorizations,
-            ts.state.u[b.deck[b.deck.len() / 2]][2],
+            uz,
         );
     }
 }

@@ -424,15 +424,19 @@ pub fn run_examples(count: usize, seed: u64, out: &Path) -> Report {
     };
     let mut report = Report::default();
     let mut used = BTreeSet::new();
+    let _one_at_a_time = ONE_RUN.lock().unwrap_or_else(|e| e.into_inner());
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
+    let watchdog = Watchdog::new();
     for _ in 0..count {
         let k = gen.below(ex.len());
         used.insert(k);
         let src = mutate(&ex[k], &mut gen);
         log(&src);
         let t0 = Instant::now();
+        watchdog.start();
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| engine.run(&src)));
+        watchdog.stop();
         let took = t0.elapsed();
         if took > report.slowest.1 {
             report.slowest = (src.clone(), took);
@@ -474,6 +478,54 @@ impl Report {
                 });
             }
         }
+    }
+}
+
+/// One fuzz run at a time in a process: the panic hook and the interrupt flag the watchdog
+/// sets are the process's, so a second run's watchdog would stop (or clear) the first run's cases.
+static ONE_RUN: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Longest a case may run: a valid but long analysis (a million metres of track) is stopped
+/// by the interrupt flag, as Ctrl-C would, and counts as an error, not a hang.
+const CASE_SECONDS: u64 = 5;
+
+/// A watchdog that requests an interrupt when the case under way has run longer than
+/// [`CASE_SECONDS`]; [`Watchdog::start`] marks a case's start.
+struct Watchdog {
+    started: std::sync::Arc<std::sync::atomic::AtomicU64>,
+    epoch: Instant,
+}
+
+impl Watchdog {
+    fn new() -> Self {
+        use std::sync::atomic::Ordering;
+        let started = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(u64::MAX));
+        let epoch = Instant::now();
+        let s = started.clone();
+        std::thread::spawn(move || loop {
+            std::thread::sleep(Duration::from_millis(200));
+            let at = s.load(Ordering::SeqCst);
+            if at != u64::MAX && epoch.elapsed().as_millis() as u64 > at + 1000 * CASE_SECONDS {
+                stayrail::interrupt::request();
+            }
+        });
+        Watchdog { started, epoch }
+    }
+
+    /// A case starts now.
+    fn start(&self) {
+        stayrail::interrupt::clear();
+        self.started.store(
+            self.epoch.elapsed().as_millis() as u64,
+            std::sync::atomic::Ordering::SeqCst,
+        );
+    }
+
+    /// No case is under way.
+    fn stop(&self) {
+        self.started
+            .store(u64::MAX, std::sync::atomic::Ordering::SeqCst);
+        stayrail::interrupt::clear();
     }
 }
 
@@ -531,6 +583,8 @@ pub fn run(calls: usize, seed: u64, out: &Path) -> Report {
     };
     let mut report = Report::default();
     let mut called = BTreeSet::new();
+    let _one_at_a_time = ONE_RUN.lock().unwrap_or_else(|e| e.into_inner());
+    let watchdog = Watchdog::new();
     let hook = std::panic::take_hook();
     std::panic::set_hook(Box::new(|_| {}));
     for i in 0..calls {
@@ -542,9 +596,11 @@ pub fn run(calls: usize, seed: u64, out: &Path) -> Report {
         // call that adds to the model adds for the calls after it, as in a session)
         let mut scope = base.clone();
         let t0 = Instant::now();
+        watchdog.start();
         let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             engine.run_with_scope(&mut scope, &code)
         }));
+        watchdog.stop();
         let took = t0.elapsed();
         if took > report.slowest.1 {
             report.slowest = (code.clone(), took);
