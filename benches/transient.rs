@@ -7,8 +7,8 @@
 //! openseespy (Newmark average acceleration, SparseSYM) when it is installed, in three
 //! set-ups: Corotational with Newton, Corotational with ModifiedNewton, and PDelta with
 //! ModifiedNewton (see that script). The ratio is against the faster of the set-ups that
-//! give stayrail's answer, and, apart, against the PDelta one, which does not. All
-//! numbers come from one run:
+//! give the first one's answer (the final midspan deflection within 0.05 %), and, apart,
+//! against the PDelta one, which does not. All numbers come from one run:
 //!
 //! ```text
 //! cargo bench --bench transient              # the first three sizes
@@ -229,10 +229,13 @@ fn main() {
         let runs: Vec<Option<(f64, f64)>> = setups.iter().map(|s| peer(&["--setup", s])).collect();
         let cell = |r: &Option<(f64, f64)>| r.map_or("-".into(), |p| format!("{:.2}", p.0));
         let peer_s = format!("{}/{}/{}", cell(&runs[0]), cell(&runs[1]), cell(&runs[2]));
-        // the ratio against the faster of the set-ups that give the same answer (the
-        // midspan deflection within 0.05 %), and against the PDelta one
+        // the ratio against the faster of the set-ups that give the faithful set-up's
+        // answer (the midspan deflection within 0.05 %), and against the PDelta one
         let uz = ts.state.u[b.deck[b.deck.len() / 2]][2];
-        let same = |r: &Option<(f64, f64)>| r.filter(|p| (p.1 - uz).abs() <= 5e-4 * uz.abs());
+        let faithful = runs[0].map(|p| p.1);
+        let same = |r: &Option<(f64, f64)>| {
+            r.filter(|p| faithful.is_some_and(|f| (p.1 - f).abs() <= 5e-4 * f.abs()))
+        };
         let ratio = |p: Option<f64>| p.map_or("-".into(), |p| format!("{:.1}x", p / ms));
         let ratio_s = ratio(
             runs[..2]

@@ -1,8 +1,9 @@
-//! PNG plots for reports (plotters), drawn with a font the program ships (DejaVu Sans), so
-//! no system font is looked up.
+//! Plots for reports (plotters), PNG or SVG by the file's extension, drawn with a font the
+//! program ships (DejaVu Sans), so no system font is looked up (an SVG names the family
+//! `sans-serif` and its viewer supplies the glyphs).
 //!
 //! A [`Chart`] holds any number of [`Series`], each drawn as a line (histories, deflection
-//! lines) or as points (one value per cable, per mode); [`line_chart`] draws it into a PNG.
+//! lines) or as points (one value per cable, per mode); [`line_chart`] draws it into a file.
 
 use crate::{output, Error, Result};
 use plotters::coord::Shift;
@@ -76,6 +77,10 @@ pub struct Chart {
     pub height: u32,
     /// Same scale on both axes (drawings of a structure); charts leave it off.
     pub equal_aspect: bool,
+    /// Resolution the file records, dots per inch, so that a report places the figure at
+    /// its intended size (width / dpi inches): a PNG's pHYs chunk, an SVG's width and
+    /// height in millimetres. `None` records none (viewers then assume 96).
+    pub dpi: Option<u32>,
 }
 
 impl Default for Chart {
@@ -88,6 +93,7 @@ impl Default for Chart {
             width: DEFAULT_SIZE.0,
             height: DEFAULT_SIZE.1,
             equal_aspect: false,
+            dpi: None,
         }
     }
 }
@@ -97,6 +103,31 @@ pub const DEFAULT_SIZE: (u32, u32) = (1200, 800);
 
 /// Accepted image sizes, pixels, in either direction.
 pub const SIZE_RANGE: std::ops::RangeInclusive<u32> = 200..=8000;
+
+/// Accepted resolutions, dots per inch.
+pub const DPI_RANGE: std::ops::RangeInclusive<u32> = 10..=2400;
+
+/// The file formats a chart is written in, chosen by the file name's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Png,
+    Svg,
+}
+
+impl Format {
+    /// The format `path`'s extension names (either case); any other is an error.
+    fn of(path: &Path) -> std::result::Result<Format, String> {
+        let ext = path.extension().and_then(|e| e.to_str());
+        match ext.map(str::to_ascii_lowercase).as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("svg") => Ok(Format::Svg),
+            Some(e) => Err(format!(
+                "'.{e}' is not an image format plot writes; end the file name in .png or .svg"
+            )),
+            None => Err("the file name has no extension; end it in .png or .svg".into()),
+        }
+    }
+}
 
 /// Colour-blind-friendly palette (Okabe–Ito, without yellow, which is unreadable on white).
 const PALETTE: [RGBColor; 7] = [
@@ -121,14 +152,17 @@ fn ensure_font() -> Result<()> {
     .map_err(Error::input)
 }
 
-/// Draw `chart` into the PNG file `path` (written whole: temporary file, then rename).
+/// Draw `chart` into the file `path`, a PNG or an SVG by its extension (written whole:
+/// temporary file, then rename).
 ///
 /// Every series must be non-empty, have as many `x` as `y` values and only finite values;
 /// a chart needs at least one series. A legend is drawn when there is more than one series
-/// or a series has a name.
+/// or a series has a name. A line with more points than the plot has pixel columns is
+/// drawn from the points each column shows (see [`decimate`]).
 pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
     let file = path.display();
     let fail = |msg: String| Error::input(format!("plot {file}: {msg}"));
+    let format = Format::of(path).map_err(fail)?;
     check(chart).map_err(fail)?;
     ensure_font()?;
     let mut xr = padded_range(chart.series.iter().flat_map(|s| s.x.iter().copied()));
@@ -144,14 +178,79 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
         }
     }
     let (w, h) = (chart.width, chart.height);
-    let mut rgb = vec![255u8; w as usize * h as usize * 3];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-        draw(&root, chart, xr, yr).map_err(|e| fail(format!("drawing failed: {e}")))?;
-        root.present()
-            .map_err(|e| fail(format!("drawing failed: {e}")))?;
+    let failed = |e: String| fail(format!("drawing failed: {e}"));
+    let bytes = match format {
+        Format::Png => {
+            let mut rgb = vec![255u8; w as usize * h as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+                draw(&root, chart, xr, yr, Joins::Apart).map_err(|e| failed(e.to_string()))?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
+            encode_png(&rgb, w, h, chart.dpi).map_err(fail)?
+        }
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                draw(&root, chart, xr, yr, Joins::Joined).map_err(|e| failed(e.to_string()))?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
+            svg_physical_size(svg, w, h, chart.dpi).into_bytes()
+        }
+    };
+    output::write_atomic(path, &bytes)
+}
+
+/// `svg` with its width and height in millimetres at `dpi` (the view box stays in pixels),
+/// or as drawn without a resolution.
+fn svg_physical_size(svg: String, w: u32, h: u32, dpi: Option<u32>) -> String {
+    let Some(dpi) = dpi else { return svg };
+    let mm = |px: u32| f64::from(px) / f64::from(dpi) * 25.4;
+    // plotters opens the document with exactly this, the view box following
+    let drawn = format!("<svg width=\"{w}\" height=\"{h}\"");
+    let sized = format!("<svg width=\"{:.2}mm\" height=\"{:.2}mm\"", mm(w), mm(h));
+    svg.replacen(&drawn, &sized, 1)
+}
+
+/// The points of a line that a plot `columns` pixels wide shows. With more than four points
+/// a column, each column keeps its first, lowest, highest and last point, in their order
+/// (the M4 reduction of Jugel, Jerzak, Hackenbroich & Markl, 2014), so the line drawn covers
+/// the pixels the full one would, and a dense history (a full crossing at 1 ms) is drawn
+/// as its solid band instead of a thicket of crossing segments. Lines whose `x` is not
+/// non-decreasing (a deflected shape drawn back) are kept whole.
+fn decimate(x: &[f64], y: &[f64], xr: &std::ops::Range<f64>, columns: u32) -> Vec<(f64, f64)> {
+    let columns = columns.max(1) as usize;
+    let sorted = x.windows(2).all(|w| w[0] <= w[1]);
+    if x.len() <= 4 * columns || !sorted {
+        return x.iter().copied().zip(y.iter().copied()).collect();
     }
-    output::write_atomic(path, &encode_png(&rgb, w, h).map_err(fail)?)
+    let scale = columns as f64 / (xr.end - xr.start);
+    let column = |v: f64| ((v - xr.start) * scale).floor() as i64;
+    let mut out = Vec::with_capacity(4 * columns + 4);
+    let mut first = 0;
+    while first < x.len() {
+        let c = column(x[first]);
+        let (mut last, mut lo, mut hi) = (first, first, first);
+        while last + 1 < x.len() && column(x[last + 1]) == c {
+            last += 1;
+            if y[last] < y[lo] {
+                lo = last;
+            }
+            if y[last] > y[hi] {
+                hi = last;
+            }
+        }
+        let mut keep = [first, lo, hi, last];
+        keep.sort_unstable();
+        for (n, &k) in keep.iter().enumerate() {
+            if n == 0 || k != keep[n - 1] {
+                out.push((x[k], y[k]));
+            }
+        }
+        first = last + 1;
+    }
+    out
 }
 
 /// Widen the narrower range so that one unit spans as many pixels on both axes (the plot
@@ -175,6 +274,13 @@ fn equalise(xr: &mut std::ops::Range<f64>, yr: &mut std::ops::Range<f64>, chart:
 
 /// Validate a chart before drawing; the message names the offending series.
 fn check(chart: &Chart) -> std::result::Result<(), String> {
+    if let Some(dpi) = chart.dpi.filter(|d| !DPI_RANGE.contains(d)) {
+        return Err(format!(
+            "dpi {dpi} is out of range; it must be {} to {}",
+            DPI_RANGE.start(),
+            DPI_RANGE.end()
+        ));
+    }
     if !SIZE_RANGE.contains(&chart.width) || !SIZE_RANGE.contains(&chart.height) {
         return Err(format!(
             "size {}x{} is out of range; width and height must be {} to {} pixels",
@@ -266,12 +372,25 @@ fn tick_label(v: f64, step: f64) -> String {
     }
 }
 
+/// How a line's segments are drawn.
+#[derive(Debug, Clone, Copy)]
+enum Joins {
+    /// As one polyline (SVG: the viewer joins the segments, its miter limit capping sharp
+    /// turns).
+    Joined,
+    /// Each segment on its own (bitmaps: plotters outlines a wide polyline with unlimited
+    /// miters, so a sharp reversal, which a dense history has at every column, shoots a
+    /// spike far past the data and leaves gaps in its band).
+    Apart,
+}
+
 /// Draw the whole chart on `root`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &Chart,
     xr: std::ops::Range<f64>,
     yr: std::ops::Range<f64>,
+    joins: Joins,
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     // Text scales with the image so that small and large charts look alike.
@@ -309,11 +428,21 @@ fn draw<DB: DrawingBackend>(
 
     let stroke = px(3.0).max(1) as u32;
     let radius = px(5.0).max(2);
+    let columns = cc.plotting_area().dim_in_pixel().0;
     for (i, s) in chart.series.iter().enumerate() {
         let colour = PALETTE[i % PALETTE.len()];
         let pts = s.x.iter().copied().zip(s.y.iter().copied());
         let drawn = match s.style {
-            Style::Line => cc.draw_series(LineSeries::new(pts, colour.stroke_width(stroke)))?,
+            Style::Line => {
+                let p = decimate(&s.x, &s.y, &xr, columns);
+                let style = colour.stroke_width(stroke);
+                match joins {
+                    Joins::Joined => cc.draw_series(LineSeries::new(p, style))?,
+                    Joins::Apart => {
+                        cc.draw_series(p.windows(2).map(|w| PathElement::new(w.to_vec(), style)))?
+                    }
+                }
+            }
             Style::Points => {
                 cc.draw_series(pts.map(|p| Circle::new(p, radius, colour.filled())))?
             }
@@ -380,12 +509,25 @@ fn legend_corner(
     }
 }
 
-/// Encode an RGB8 buffer as PNG bytes.
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> std::result::Result<Vec<u8>, String> {
+/// Encode an RGB8 buffer as PNG bytes, recording `dpi` (as pixels per metre) if given.
+fn encode_png(
+    rgb: &[u8],
+    w: u32,
+    h: u32,
+    dpi: Option<u32>,
+) -> std::result::Result<Vec<u8>, String> {
     let mut bytes = Vec::new();
     let mut enc = png::Encoder::new(&mut bytes, w, h);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
+    if let Some(dpi) = dpi {
+        let per_metre = (f64::from(dpi) / 0.0254).round() as u32;
+        enc.set_pixel_dims(Some(png::PixelDimensions {
+            xppu: per_metre,
+            yppu: per_metre,
+            unit: png::Unit::Meter,
+        }));
+    }
     // Charts are mostly flat colour: adaptive filtering with strong compression makes
     // the files several times smaller for a few milliseconds more.
     enc.set_compression(png::Compression::Best);
@@ -643,5 +785,194 @@ mod tests {
                 dir.join("odd.png").display()
             )
         );
+    }
+
+    /// Requirement (issue 15 §3): the format follows the file's extension, PNG or SVG (in
+    /// either case); an SVG holds its series' names as text; any other extension, or none,
+    /// is refused naming it, and nothing is written.
+    #[test]
+    fn the_format_follows_the_extension() {
+        let dir = tmp_dir("format");
+        let png = dir.join("deck.PNG");
+        line_chart(&png, &sample()).unwrap();
+        assert_eq!(png_size(&std::fs::read(&png).unwrap()), (1200, 800));
+        let svg = dir.join("deck.svg");
+        let smaller = Chart {
+            width: 900,
+            height: 600,
+            ..sample()
+        };
+        line_chart(&svg, &smaller).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(
+            text.starts_with("<svg width=\"900\" height=\"600\" viewBox=\"0 0 900 600\""),
+            "{}",
+            &text[..text.len().min(120)]
+        );
+        for name in ["left plane", "right plane", "anchors"] {
+            assert!(text.contains(name), "the SVG lacks the series name {name}");
+        }
+        for (file, msg) in [
+            (
+                "a.jpg",
+                "'.jpg' is not an image format plot writes; end the file name in .png or .svg",
+            ),
+            (
+                "a",
+                "the file name has no extension; end it in .png or .svg",
+            ),
+        ] {
+            let f = dir.join(file);
+            assert_eq!(
+                line_chart(&f, &sample()).unwrap_err().to_string(),
+                format!("plot {}: {msg}", f.display())
+            );
+            assert!(!f.exists());
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Requirement (§3): a chart's dpi is recorded, as pixels per metre in a PNG's pHYs
+    /// chunk and as a width and height in millimetres in an SVG; without one neither is.
+    #[test]
+    fn the_resolution_is_recorded() {
+        let dir = tmp_dir("dpi");
+        let at300 = Chart {
+            dpi: Some(300),
+            ..sample()
+        };
+        let png = dir.join("a.png");
+        let phys = |f: &Path| {
+            let b = std::fs::read(f).unwrap();
+            let be = |b: &[u8]| u32::from_be_bytes(b.try_into().unwrap());
+            b.windows(4)
+                .position(|w| w == b"pHYs")
+                .map(|k| (be(&b[k + 4..k + 8]), be(&b[k + 8..k + 12]), b[k + 12]))
+        };
+        line_chart(&png, &at300).unwrap();
+        // 300 dots an inch of 25.4 mm; unit 1 is the metre
+        let per_metre = (300.0_f64 / 0.0254).round() as u32;
+        assert_eq!(phys(&png), Some((per_metre, per_metre, 1)));
+        line_chart(&png, &sample()).unwrap();
+        assert_eq!(phys(&png), None);
+        let svg = dir.join("a.svg");
+        line_chart(&svg, &at300).unwrap();
+        let mm = |px: f64| px / 300.0 * 25.4;
+        let head = format!(
+            "<svg width=\"{:.2}mm\" height=\"{:.2}mm\" viewBox=\"0 0 1200 800\"",
+            mm(1200.0),
+            mm(800.0)
+        );
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.starts_with(&head), "{}", &text[..120]);
+        let f = dir.join("b.png");
+        assert_eq!(
+            line_chart(
+                &f,
+                &Chart {
+                    dpi: Some(5),
+                    ..sample()
+                }
+            )
+            .unwrap_err()
+            .to_string(),
+            format!(
+                "plot {}: dpi 5 is out of range; it must be 10 to 2400",
+                f.display()
+            )
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Requirement (§3): a line denser than the plot's columns keeps, in every column, the
+    /// same first, lowest, highest and last point as the full line, in order, and no more
+    /// than four points a column; short lines and lines drawn back are kept whole.
+    #[test]
+    fn dense_lines_keep_what_each_column_shows() {
+        let n = 100_000;
+        let x: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+        let mut y: Vec<f64> = x
+            .iter()
+            .map(|t| (1.0 + t) * (2.0 * std::f64::consts::PI * 7.3 * t).sin())
+            .collect();
+        y[54_321] = 500.0;
+        let xr = padded_range(x.iter().copied());
+        let columns = 1000;
+        let kept = decimate(&x, &y, &xr, columns);
+        assert!(kept.len() <= 4 * columns as usize, "{} points", kept.len());
+        assert_eq!(kept[0], (x[0], y[0]));
+        assert_eq!(kept[kept.len() - 1], (x[n - 1], y[n - 1]));
+        assert!(kept.contains(&(x[54_321], 500.0)));
+        assert!(kept.windows(2).all(|w| w[0].0 <= w[1].0));
+        // each column's extremes and ends, from the full line and from the kept points
+        let column = |v: f64| ((v - xr.start) / (xr.end - xr.start) * f64::from(columns)) as usize;
+        let summary = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
+            let mut s = std::collections::BTreeMap::new();
+            for (a, b) in pts {
+                let e = s.entry(column(a)).or_insert((b, b, b, b));
+                *e = (e.0, e.1.min(b), e.2.max(b), b);
+            }
+            s
+        };
+        assert_eq!(
+            summary(&mut x.iter().copied().zip(y.iter().copied())),
+            summary(&mut kept.iter().copied())
+        );
+        assert_eq!(decimate(&x[..10], &y[..10], &xr, columns).len(), 10);
+        let back: Vec<f64> = x.iter().rev().copied().collect();
+        assert_eq!(decimate(&back, &y, &xr, columns).len(), n);
+    }
+
+    /// Requirement (§3): a dense history (a minute at 1 ms) is drawn in a PNG as its band:
+    /// nothing outside the plot area, and each pixel column filled between its lowest and
+    /// highest drawn pixel.
+    #[test]
+    fn a_dense_history_is_drawn_as_its_band() {
+        let dir = tmp_dir("dense");
+        let x: Vec<f64> = (0..60_000).map(|i| f64::from(i) * 1e-3).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|t| (1.0 + t / 20.0) * (2.0 * std::f64::consts::PI * 9.7 * t).sin())
+            .collect();
+        let (w, h) = (900, 500);
+        let chart = Chart {
+            series: vec![Series::line("", x, y)],
+            width: w,
+            height: h,
+            ..Chart::default()
+        };
+        let f = dir.join("dense.png");
+        line_chart(&f, &chart).unwrap();
+        let bytes = std::fs::read(&f).unwrap();
+        let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
+            .read_info()
+            .unwrap();
+        let mut rgb = vec![0; dec.output_buffer_size()];
+        dec.next_frame(&mut rgb).unwrap();
+        let c = PALETTE[0];
+        let drawn = |col: usize, row: usize| {
+            let k = 3 * (row * w as usize + col);
+            rgb[k..k + 3] == [c.0, c.1, c.2]
+        };
+        // the margins (24 px at 800, scaled by 500 / 800) hold no series pixel
+        let margin = 12;
+        let (w, h) = (w as usize, h as usize);
+        for row in (0..margin).chain(h - margin..h) {
+            assert!(
+                (0..w).all(|col| !drawn(col, row)),
+                "series drawn in row {row}"
+            );
+        }
+        let mut gappy = 0;
+        for col in 0..w {
+            let rows: Vec<usize> = (0..h).filter(|&r| drawn(col, r)).collect();
+            if let (Some(&top), Some(&bottom)) = (rows.first(), rows.last()) {
+                if (rows.len() as f64) < 0.95 * (bottom - top + 1) as f64 {
+                    gappy += 1;
+                }
+            }
+        }
+        assert_eq!(gappy, 0, "{gappy} pixel columns with gaps in the band");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

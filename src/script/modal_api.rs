@@ -95,7 +95,11 @@ fn project(view: &str, p: [f64; 3]) -> (f64, f64) {
 
 /// Draw mode `i` over the undeformed structure.
 fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Result<String> {
-    let o = Opts::new(o, "plot_mode", &["file", "view", "scale", "title"])?;
+    let o = Opts::new(
+        o,
+        "plot_mode",
+        &["file", "view", "scale", "title", "width", "height", "dpi"],
+    )?;
     let file = o.req_str("file")?;
     let view = o.str_opt("view")?.unwrap_or_else(|| "elevation".into());
     if !["elevation", "plan", "section"].contains(&view.as_str()) {
@@ -162,6 +166,7 @@ fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Resu
         equal_aspect: true,
         ..Chart::default()
     };
+    let chart = super::plot_api::image_size(&o, chart)?;
     let path = output::resolve(out_dir, &file)?;
     line_chart(&path, &chart)?;
     Ok(path.display().to_string())
@@ -402,8 +407,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "plot_mode",
         doc(
-            "plot_mode(m, md, i, #{ file, view, scale, title }) -> path",
-            "Draw mode i over the structure (beams and cable segments; the structure in its reference state, the mode shape scaled by `scale`, default 8% of the model size over the largest modal translation). view: \"elevation\" (x–z, default), \"plan\" (x–y) or \"section\" (y–z). The title gives the mode number, frequency and kind.",
+            "plot_mode(m, md, i, #{ file, view, scale, title, width, height, dpi }) -> path",
+            "Draw mode i over the structure (beams and cable segments; the structure in its reference state, the mode shape scaled by `scale`, default 8% of the model size over the largest modal translation). view: \"elevation\" (x–z, default), \"plan\" (x–y) or \"section\" (y–z). The title gives the mode number, frequency and kind. Image options as for `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
             example!("print(plot_mode(m, md, 0, #{ file: \"mode0.png\" }));"),
         ),
     )

@@ -7,7 +7,7 @@ use crate::{output, Error, Result};
 use rhai::{Array, Dynamic, Map};
 
 const PLOT_KEYS: &[&str] = &[
-    "file", "title", "x_label", "y_label", "series", "width", "height",
+    "file", "title", "x_label", "y_label", "series", "width", "height", "dpi",
 ];
 const SERIES_KEYS: &[&str] = &["name", "x", "y", "style"];
 
@@ -17,15 +17,20 @@ pub fn register(api: &mut Api) {
     api.reg(
         "plot",
         doc(
-            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style }], width, height }) -> path",
-            "Draw a PNG chart into the output folder and return the path written.\n\
-             `file` (required) is relative to the output folder (--out, default out/).\n\
+            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style }], width, height, dpi }) -> path",
+            "Draw a chart into the output folder and return the path written.\n\
+             `file` (required) is relative to the output folder (--out, default out/); its\n\
+             extension chooses the format: .png or .svg (any other is an error).\n\
              `series` (required) is an array of maps, each with `x` and `y` (arrays of numbers\n\
              of equal length, integers or floats), an optional legend `name`, and `style`:\n\
              \"line\" (default) or \"points\" (markers only, e.g. stay tension per cable).\n\
              `title`, `x_label`, `y_label` are optional text; `width` and `height` are pixels\n\
-             (default 1200 x 800). A legend is drawn when there is more than one series or a\n\
-             series has a name. The file is written whole (temporary file, then rename).",
+             (default 1200 x 800, 200 to 8000); `dpi` (10 to 2400) is recorded in the file so\n\
+             that a report places it at width / dpi inches (every plot function takes these\n\
+             three). A legend is drawn when there is more than one series or a series has a\n\
+             name. A line denser than the plot's pixel columns is drawn from each column's\n\
+             first, lowest, highest and last point, which look the same. The file is written\n\
+             whole (temporary file, then rename).",
             r#"let x = [];
 let y = [];
 for i in 0..=20 { let s = i * 10.0; x.push(s); y.push(-0.002 * s * (200.0 - s) / 100.0); }
@@ -74,11 +79,6 @@ fn parse(m: &Map) -> Result<(String, Chart)> {
     let o = Opts::new(m, "plot", PLOT_KEYS)?;
     let file = o.req_str("file")?;
     let text = |k: &str| o.str_opt(k).map(Option::unwrap_or_default);
-    // An absurd size becomes u32::MAX, which the plot's own size check reports.
-    let px = |k: &str, d: u32| {
-        o.int_or(k, d as usize)
-            .map(|v| u32::try_from(v).unwrap_or(u32::MAX))
-    };
     let list = o.req("series")?;
     let list = list.clone().try_cast::<Array>().ok_or_else(|| {
         Error::input(format!(
@@ -96,11 +96,31 @@ fn parse(m: &Map) -> Result<(String, Chart)> {
         x_label: text("x_label")?,
         y_label: text("y_label")?,
         series,
-        width: px("width", DEFAULT_SIZE.0)?,
-        height: px("height", DEFAULT_SIZE.1)?,
-        equal_aspect: false,
+        ..Chart::default()
     };
-    Ok((file, chart))
+    Ok((file, image_size(&o, chart)?))
+}
+
+/// `chart` with the image options `o` gives: `width` and `height` in pixels and `dpi`
+/// (each function's accepted keys list them; the chart's own check reports values out of
+/// range).
+pub(super) fn image_size(o: &Opts, chart: Chart) -> Result<Chart> {
+    // An absurd value becomes u32::MAX, which the check reports with the accepted range.
+    let int = |k: &str, d: u32| {
+        o.int_or(k, d as usize)
+            .map(|v| u32::try_from(v).unwrap_or(u32::MAX))
+    };
+    let dpi = if o.has("dpi") {
+        Some(int("dpi", 0)?)
+    } else {
+        None
+    };
+    Ok(Chart {
+        width: int("width", DEFAULT_SIZE.0)?,
+        height: int("height", DEFAULT_SIZE.1)?,
+        dpi,
+        ..chart
+    })
 }
 
 /// One series map; `ctx` (e.g. `plot: series[2]`) names it in errors.
@@ -169,11 +189,11 @@ mod tests {
         let err = |src: &str| eval(src).1.unwrap_err();
         assert_eq!(
             err(r#"plot(#{ series: [] })"#),
-            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height"
+            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height, dpi"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", colour: 1, series: [] })"#),
-            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height"
+            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height, dpi"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", series: 3 })"#),
@@ -206,6 +226,48 @@ mod tests {
                 dir.join("e.png").display()
             )
         );
+    }
+
+    /// Requirement (issue 15 §3): every plot function writes PNG or SVG by the file's
+    /// extension and takes `width`, `height` and `dpi`; another extension is an error with
+    /// the script position.
+    #[test]
+    fn plots_are_png_or_svg_with_size_and_dpi() {
+        let (dir, r) = eval(
+            r#"plot(#{ file: "a.svg", width: 600, height: 400, dpi: 150,
+                       series: [#{ name: "deck uz", x: [0, 1, 2], y: [0, -1, 0] }] })"#,
+        );
+        assert_eq!(
+            r.unwrap().into_string().unwrap(),
+            dir.join("a.svg").display().to_string()
+        );
+        let svg = std::fs::read_to_string(dir.join("a.svg")).unwrap();
+        // 600 px at 150 dpi: 4 inches of 25.4 mm
+        assert!(
+            svg.starts_with("<svg width=\"101.60mm\" height=\"67.73mm\" viewBox=\"0 0 600 400\"")
+        );
+        assert!(svg.contains("deck uz"));
+        let (dir2, r) = eval(
+            r#"let irr = irregularity(#{ spectrum: "fra5", seed: 3, length: 500.0 });
+               plot_psd(irr, #{ file: "psd.svg", width: 400, height: 300, dpi: 100 })"#,
+        );
+        assert_eq!(
+            r.unwrap().into_string().unwrap(),
+            dir2.join("psd.svg").display().to_string()
+        );
+        let svg = std::fs::read_to_string(dir2.join("psd.svg")).unwrap();
+        assert!(svg.starts_with("<svg width=\"101.60mm\" height=\"76.20mm\""));
+        let (dir3, r) = eval(r#"plot(#{ file: "a.pdf", series: [#{ x: [0], y: [0] }] })"#);
+        assert_eq!(
+            r.unwrap_err(),
+            format!(
+                "t:1:1: plot {}: '.pdf' is not an image format plot writes; end the file name in .png or .svg",
+                dir3.join("a.pdf").display()
+            )
+        );
+        for d in [dir, dir2] {
+            std::fs::remove_dir_all(&d).unwrap();
+        }
     }
 
     #[test]

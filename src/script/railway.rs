@@ -1132,9 +1132,10 @@ print(p.f.len());"#,
     api.reg(
         "plot_psd",
         doc(
-            "plot_psd(irr, #{ file, component, segment }) -> path",
+            "plot_psd(irr, #{ file, component, segment, width, height, dpi }) -> path",
             "Plot the Welch PSD of a sample's component against its target spectrum (log10 of \
-             both against log10 f) into the PNG `file` in the output folder.",
+             both against log10 f) into `file` in the output folder. Image options as for \
+             `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
             r#"let irr = irregularity(#{ spectrum: "fra5", seed: 3, length: 3000.0 });
 plot_psd(irr, #{ file: "psd.png", component: "profile" });"#,
         ),
@@ -1142,7 +1143,12 @@ plot_psd(irr, #{ file: "psd.png", component: "profile" });"#,
     .register_into_engine(
         api.engine,
         move |irr: Arc<Irregularity>, m: Map| -> Rr<String> {
-            let o = Opts::new(&m, "plot_psd", &["file", "component", "segment"]).rhai()?;
+            let o = Opts::new(
+                &m,
+                "plot_psd",
+                &["file", "component", "segment", "width", "height", "dpi"],
+            )
+            .rhai()?;
             let name = o.str_opt("component").rhai()?.unwrap_or("profile".into());
             let c = component_index(&irr, &name).rhai()?;
             let (f, s, t) = psd_data(&irr, c, o.num_or("segment", 200.0).rhai()?).rhai()?;
@@ -1158,6 +1164,7 @@ plot_psd(irr, #{ file: "psd.png", component: "profile" });"#,
                 ],
                 ..Chart::default()
             };
+            let chart = super::plot_api::image_size(&o, chart).rhai()?;
             let path = output::resolve(&env.out_dir, &o.req_str("file").rhai()?).rhai()?;
             line_chart(&path, &chart).rhai()?;
             Ok(path.display().to_string())
@@ -1315,10 +1322,11 @@ r.save_csv("run.csv");"#,
     api.reg(
         "plot",
         doc(
-            "r.plot(what, index, #{ file, against }) -> path",
+            "r.plot(what, index, #{ file, against, width, height, dpi }) -> path",
             "Plot one recorded history (names as in `r.history`) against time (default) or \
-             against the train front's position (`against: \"x\"`) into a PNG in the output \
-             folder.",
+             against the train front's position (`against: \"x\"`) into `file` in the output \
+             folder. Image options as for `plot`: the file's extension (.png or .svg), \
+             `width`, `height`, `dpi`.",
             r#"import "vehicles" as lib;
 let r = train([lib::hs_car()]).run(#{ speed: 30.0, distance: 3.0, dt: 0.001 });
 r.plot("P", 0, #{ file: "p0.png" });"#,
@@ -1327,7 +1335,7 @@ r.plot("P", 0, #{ file: "p0.png" });"#,
     .register_into_engine(
         api.engine,
         move |r: &mut RunResults, what: &str, i: i64, m: Map| -> Rr<String> {
-            let o = Opts::new(&m, "plot", &["file", "against"]).rhai()?;
+            let o = Opts::new(&m, "plot", &["file", "against", "width", "height", "dpi"]).rhai()?;
             let y = history(&r.r, what, i).rhai()?;
             let (x, xl) = match o.str_opt("against").rhai()?.as_deref() {
                 None | Some("t") => (r.r.time.clone(), "t (s)"),
@@ -1346,6 +1354,7 @@ r.plot("P", 0, #{ file: "p0.png" });"#,
                 series: vec![Series::line(what, x, y)],
                 ..Chart::default()
             };
+            let chart = super::plot_api::image_size(&o, chart).rhai()?;
             let path = output::resolve(&env.out_dir, &o.req_str("file").rhai()?).rhai()?;
             line_chart(&path, &chart).rhai()?;
             Ok(path.display().to_string())

@@ -9,7 +9,7 @@ use super::railway::RunResults;
 use super::run::innermost;
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
 use crate::analysis::passage::Passage;
-use crate::plot::{line_chart, Chart, Series, DEFAULT_SIZE};
+use crate::plot::{line_chart, Chart, Series};
 use crate::results::table::{Cell, Table, CASE};
 use crate::results::{dof_index, Quantity};
 use crate::train::run::RunResult;
@@ -384,14 +384,16 @@ fn case_file(file: &str, k: usize) -> String {
     }
 }
 
-/// `t.plot(#{ file, x, y, title })`: each `y` column against `x`, every row a point and
-/// the largest value at each `x` joined by a line (over the seeds of a speed: the
-/// resonance-speed curve).
+/// `t.plot(#{ file, x, y, title, x_label, y_label, width, height, dpi })`: each `y` column
+/// against `x`, every row a point and the largest value at each `x` joined by a line (over
+/// the seeds of a speed: the resonance-speed curve).
 fn plot_table(t: &Table, map: &Map, env: &ScriptEnv) -> Result<String> {
     let o = Opts::new(
         map,
         "plot",
-        &["file", "x", "y", "title", "x_label", "y_label"],
+        &[
+            "file", "x", "y", "title", "x_label", "y_label", "width", "height", "dpi",
+        ],
     )?;
     let file = o.req_str("file")?;
     let xname = o.req_str("x")?;
@@ -436,10 +438,9 @@ fn plot_table(t: &Table, map: &Map, env: &ScriptEnv) -> Result<String> {
         x_label: o.str_opt("x_label")?.unwrap_or(xname),
         y_label: o.str_opt("y_label")?.unwrap_or_else(|| ys.join(", ")),
         series,
-        width: DEFAULT_SIZE.0,
-        height: DEFAULT_SIZE.1,
-        equal_aspect: false,
+        ..Chart::default()
     };
+    let chart = super::plot_api::image_size(&o, chart)?;
     let path = output::resolve(&env.out_dir, &file)?;
     line_chart(&path, &chart)?;
     Ok(path.display().to_string())

@@ -532,14 +532,18 @@ if s != () { print(s.message); }"),
     api.reg(
         "plot_history",
         doc(
-            "plot_history(h, #{ file, series: [[node, dir], ...], kind, title })",
-            "Plot recorded histories against time: each series is a [node, direction] pair; kind: \"disp\" (default), \"vel\" or \"acc\".",
+            "plot_history(h, #{ file, series: [[node, dir], ...], kind, title, width, height, dpi })",
+            "Plot recorded histories against time: each series is a [node, direction] pair; kind: \"disp\" (default), \"vel\" or \"acc\". Image options as for `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
             example!("plot_history(h, #{ file: \"midspan.png\", series: [[n[4], \"uz\"]], kind: \"disp\" });"),
         ),
     )
     .register_into_engine(api.engine, move |h: HistoryRef, o: Map| -> Rr<String> {
         let f = || -> Result<String> {
-            let o = Opts::new(&o, "plot_history", &["file", "series", "kind", "title"])?;
+            let o = Opts::new(
+                &o,
+                "plot_history",
+                &["file", "series", "kind", "title", "width", "height", "dpi"],
+            )?;
             let kind = o.str_opt("kind")?.unwrap_or_else(|| "disp".into());
             let q = Quantity::from_name(&kind)?;
             let unit = match q {
@@ -570,6 +574,7 @@ if s != () { print(s.message); }"),
                 series,
                 ..Chart::default()
             };
+            let chart = super::plot_api::image_size(&o, chart)?;
             let path = output::resolve(&env.out_dir, &o.req_str("file")?)?;
             line_chart(&path, &chart)?;
             Ok(path.display().to_string())
