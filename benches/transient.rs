@@ -16,7 +16,10 @@
 //! RAYON_NUM_THREADS=1 cargo bench --bench transient   # on one thread
 //! ```
 //!
-//! Set `STAYRAIL_BENCH_OPENSEES=0` to skip the OpenSees side.
+//! Set `STAYRAIL_BENCH_OPENSEES=0` to skip the OpenSees side. The `forces/tangent` column
+//! times one assembly of the resisting forces (split over the threads) and one with the
+//! tangent as well (serial: modified Newton forms it twice in a run), so that a step's
+//! share of assembly, and the threads' effect on it, can be read off.
 
 mod common;
 
@@ -122,7 +125,7 @@ fn main() {
     let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench-transient");
     std::fs::create_dir_all(&out).unwrap();
     println!(
-        "level   DOFs  threads  steps  stayrail ms/step  iter/step  factorisations  OpenSees ms/step (faithful/modified/pdelta)  ratio (same answer, pdelta)"
+        "level   DOFs  threads  steps  stayrail ms/step  iter/step  factorisations  forces/tangent ms  OpenSees ms/step (faithful/modified/pdelta)  ratio (same answer, pdelta)"
     );
     for level in levels {
         let (dx, dz, seg, steps) = match level {
@@ -180,6 +183,20 @@ fn main() {
             rec.record(&nm.asm, &ts).unwrap();
         }
         let ms = 1e3 * t.elapsed().as_secs_f64() / steps as f64;
+        // One resisting-force assembly (parallel over the threads) and one with the tangent
+        // (serial), at the final state: a step's share of assembly.
+        let assembly = |tangent: bool| {
+            let mut fnode = vec![[0.0; 6]; b.model.nodes.len()];
+            let mut values = vec![0.0; nm.asm.nnz()];
+            let reps = 20;
+            let t = Instant::now();
+            for _ in 0..reps {
+                let v = tangent.then_some(values.as_mut_slice());
+                nm.asm.resisting(&b.model, &ts.state, &mut fnode, v);
+            }
+            1e3 * t.elapsed().as_secs_f64() / reps as f64
+        };
+        let (forces_ms, tangent_ms) = (assembly(false), assembly(true));
         let s = nm.stats;
         rec.finish(s, ts.clone()).unwrap();
         let json = out.join(format!("bridge-{level}.json"));
@@ -250,11 +267,12 @@ fn main() {
             .filter_map(|(k, p)| p.map(|p| format!(", OpenSees {k} {:.4} m", p.1)))
             .collect();
         println!(
-            "{level:>5} {:>6} {:>8} {steps:>6} {ms:>17.2} {:>10.2} {:>15} {peer_s:>45} {ratio_s:>8} {ratio_p:>7}   (statics {t_static:.1} s; final midspan uz: stayrail {:.4} m{peer_uz})",
+            "{level:>5} {:>6} {:>8} {steps:>6} {ms:>17.2} {:>10.2} {:>15} {:>18} {peer_s:>45} {ratio_s:>8} {ratio_p:>7}   (statics {t_static:.1} s; final midspan uz: stayrail {:.4} m{peer_uz})",
             s.dofs,
             rayon::current_num_threads(),
             s.iterations as f64 / s.steps as f64,
             s.factorizations,
+            format!("{forces_ms:.2}/{tangent_ms:.2}"),
             uz,
         );
     }
