@@ -1,4 +1,5 @@
-//! Script names for plots, text files and units: `plot(#{ ... })`, `save_text` and `kmh(v)`.
+//! Script names for plots, text files, units and numbers in reports: `plot(#{ ... })`,
+//! `save_text`, `kmh(v)` and the other unit helpers, and `fmt(x, digits)`.
 
 use super::opts::{nums, Opts};
 use super::{doc, Api, OrRhai, Rr};
@@ -11,7 +12,7 @@ const PLOT_KEYS: &[&str] = &[
 ];
 const SERIES_KEYS: &[&str] = &["name", "x", "y", "style"];
 
-/// Register `plot`, `save_text` and `kmh`.
+/// Register `plot`, `save_text`, the unit helpers and `fmt`.
 pub fn register(api: &mut Api) {
     let env = api.env.clone();
     api.reg(
@@ -72,6 +73,104 @@ plot(#{ file: "deck.png", title: "Deck deflection", x_label: "x (m)", y_label: "
     .register_into_engine(api.engine, |v: Dynamic| -> Rr<f64> {
         Ok(super::opts::finite(&v, "kmh: speed").rhai()? / 3.6)
     });
+
+    for &(name, factor, signature, text, example) in UNITS {
+        let what = format!("{name}: value");
+        api.reg(name, doc(signature, text, example))
+            .register_into_engine(api.engine, move |v: Dynamic| -> Rr<f64> {
+                Ok(super::opts::finite(&v, &what).rhai()? * factor)
+            });
+    }
+
+    api.reg(
+        "fmt",
+        doc(
+            "fmt(x, digits) -> string",
+            "A number as text with `digits` significant digits (1 to 17), for reports: plain \
+             decimals from 0.001 up to 10^digits, otherwise scientific notation (4.52e6); \
+             0 is \"0\". Integers are accepted.",
+            "print(fmt(2.2568, 3));       // 2.26\nprint(fmt(kN(4520.3), 3));   // 4.52e6\nif fmt(0.012345, 2) != \"0.012\" { throw \"fmt\"; }",
+        ),
+    )
+    .register_into_engine(api.engine, |x: Dynamic, digits: Dynamic| -> Rr<String> {
+        let x = super::opts::num(&x, "fmt: x").rhai()?;
+        let digits = super::opts::index(&digits, "fmt: digits").rhai()?;
+        fmt(x, digits).rhai()
+    });
+}
+
+/// The unit helpers: name, factor to SI, signature, doc text and a runnable example.
+const UNITS: &[(&str, f64, &str, &str, &str)] = &[
+    (
+        "kN",
+        1e3,
+        "kN(v) -> N",
+        "Convert a force in kN to N (scripts use SI units everywhere). Integers are accepted.",
+        "let p = kN(250); // 250000 N\nif p != 250000.0 { throw \"kN\"; }",
+    ),
+    (
+        "MN",
+        1e6,
+        "MN(v) -> N",
+        "Convert a force in MN to N (scripts use SI units everywhere). Integers are accepted.",
+        "let p = MN(4.5); // 4.5e6 N\nif p != 4.5e6 { throw \"MN\"; }",
+    ),
+    (
+        "MPa",
+        1e6,
+        "MPa(v) -> Pa",
+        "Convert a stress in MPa to Pa (scripts use SI units everywhere). Integers are accepted.",
+        "let fpu = MPa(1860); // 1.86e9 Pa\nif fpu != 1.86e9 { throw \"MPa\"; }",
+    ),
+    (
+        "GPa",
+        1e9,
+        "GPa(v) -> Pa",
+        "Convert a modulus in GPa to Pa (scripts use SI units everywhere). Integers are accepted.",
+        "let e = GPa(206); // 2.06e11 Pa\nif e != 2.06e11 { throw \"GPa\"; }",
+    ),
+    (
+        "mm",
+        1e-3,
+        "mm(v) -> m",
+        "Convert a length in millimetres to metres (scripts use SI units everywhere). Integers are accepted.",
+        "let d = mm(7); // a wire of 7 mm: 0.007 m\nif d != 0.007 { throw \"mm\"; }",
+    ),
+    (
+        "t",
+        1e3,
+        "t(v) -> kg",
+        "Convert a mass in tonnes to kg (scripts use SI units everywhere). Integers are accepted.",
+        "let axle = t(25); // 25000 kg\nif axle != 25000.0 { throw \"t\"; }",
+    ),
+];
+
+/// `x` with `digits` significant digits: plain decimals for 0.001 <= |x| < 10^digits,
+/// scientific notation otherwise (the mantissa keeps its digits: 4.50e6 to 3).
+fn fmt(x: f64, digits: usize) -> Result<String> {
+    if !(1..=17).contains(&digits) {
+        return Err(Error::input(format!(
+            "fmt: digits must be 1 to 17, got {digits}"
+        )));
+    }
+    if !x.is_finite() {
+        return Ok(format!("{x}"));
+    }
+    if x == 0.0 {
+        return Ok("0".into());
+    }
+    // the exponent after rounding to `digits` (9.996 to 3 digits is 10.0)
+    let sci = format!("{x:.*e}", digits - 1);
+    let exp: i32 = sci
+        .rsplit_once('e')
+        .and_then(|(_, e)| e.parse().ok())
+        .unwrap_or(0);
+    if (-3..digits as i32).contains(&exp) {
+        let decimals = (digits as i32 - 1 - exp).max(0) as usize;
+        Ok(format!("{x:.decimals$}"))
+    } else {
+        Ok(sci)
+    }
 }
 
 /// The file name and the chart described by a `plot` option map.
@@ -268,6 +367,53 @@ mod tests {
         for d in [dir, dir2] {
             std::fs::remove_dir_all(&d).unwrap();
         }
+    }
+
+    /// Requirement (issue 15 §4): unit helpers convert to SI, integers included, and
+    /// reject what is not a finite number, naming the helper.
+    #[test]
+    fn unit_helpers_convert_to_si() {
+        for (src, want) in [
+            ("kN(250)", 250e3),
+            ("MN(4.5)", 4.5e6),
+            ("MPa(1860)", 1860e6),
+            ("GPa(206)", 206e9),
+            ("mm(7)", 7e-3),
+            ("t(25)", 25e3),
+        ] {
+            assert_eq!(eval(src).1.unwrap().as_float().unwrap(), want, "{src}");
+        }
+        assert_eq!(
+            eval(r#"MPa("high")"#).1.unwrap_err(),
+            "t:1:1: MPa: value must be a number, got string"
+        );
+    }
+
+    /// Requirement (§4): fmt gives the asked significant digits, plain decimals for
+    /// moderate magnitudes and scientific notation beyond them, and rounds across a power
+    /// of ten correctly.
+    #[test]
+    fn fmt_gives_significant_digits() {
+        let f = |x: f64, d: usize| super::fmt(x, d).unwrap();
+        assert_eq!(f(2.2568, 3), "2.26");
+        assert_eq!(f(-0.7374, 2), "-0.74");
+        assert_eq!(f(0.012345, 2), "0.012");
+        assert_eq!(f(0.0004521, 3), "4.52e-4");
+        assert_eq!(f(4520.3e3, 3), "4.52e6");
+        assert_eq!(f(123.4, 3), "123");
+        assert_eq!(f(1234.0, 3), "1.23e3");
+        assert_eq!(f(9.996, 3), "10.0");
+        assert_eq!(f(999.6, 3), "1.00e3");
+        assert_eq!(f(0.0, 4), "0");
+        assert_eq!(f(f64::NAN, 3), "NaN");
+        assert_eq!(
+            eval("fmt(1860, 4)").1.unwrap().into_string().unwrap(),
+            "1860"
+        );
+        assert_eq!(
+            eval("fmt(1.5, 0)").1.unwrap_err(),
+            "t:1:1: fmt: digits must be 1 to 17, got 0"
+        );
     }
 
     #[test]
