@@ -36,6 +36,8 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Line or points.
     pub style: Style,
+    /// Colour (red, green, blue); `None` takes the palette's colour for its place.
+    pub colour: Option<(u8, u8, u8)>,
 }
 
 impl Series {
@@ -46,6 +48,7 @@ impl Series {
             x,
             y,
             style: Style::Line,
+            colour: None,
         }
     }
 
@@ -56,6 +59,7 @@ impl Series {
             x,
             y,
             style: Style::Points,
+            colour: None,
         }
     }
 }
@@ -81,6 +85,17 @@ pub struct Chart {
     /// its intended size (width / dpi inches): a PNG's pHYs chunk, an SVG's width and
     /// height in millimetres. `None` records none (viewers then assume 96).
     pub dpi: Option<u32>,
+    /// The x axis's range (low, high); `None` spans the data, padded. What lies outside is
+    /// cut off at the axes.
+    pub x_range: Option<(f64, f64)>,
+    /// The y axis's range, as `x_range`.
+    pub y_range: Option<(f64, f64)>,
+    /// A logarithmic x axis (every x value and range bound must be positive).
+    pub log_x: bool,
+    /// A logarithmic y axis (a PSD), as `log_x`.
+    pub log_y: bool,
+    /// Width of lines, pixels of an 800-pixel image (scaled with the image as text is).
+    pub line_width: f64,
 }
 
 impl Default for Chart {
@@ -94,6 +109,11 @@ impl Default for Chart {
             height: DEFAULT_SIZE.1,
             equal_aspect: false,
             dpi: None,
+            x_range: None,
+            y_range: None,
+            log_x: false,
+            log_y: false,
+            line_width: DEFAULT_LINE_WIDTH,
         }
     }
 }
@@ -103,6 +123,12 @@ pub const DEFAULT_SIZE: (u32, u32) = (1200, 800);
 
 /// Accepted image sizes, pixels, in either direction.
 pub const SIZE_RANGE: std::ops::RangeInclusive<u32> = 200..=8000;
+
+/// Default width of lines, pixels of an 800-pixel image.
+pub const DEFAULT_LINE_WIDTH: f64 = 3.0;
+
+/// Accepted widths of lines.
+pub const LINE_WIDTH_RANGE: std::ops::RangeInclusive<f64> = 0.25..=40.0;
 
 /// Accepted resolutions, dots per inch.
 pub const DPI_RANGE: std::ops::RangeInclusive<u32> = 10..=2400;
@@ -165,8 +191,19 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
     let format = Format::of(path).map_err(fail)?;
     check(chart).map_err(fail)?;
     ensure_font()?;
-    let mut xr = padded_range(chart.series.iter().flat_map(|s| s.x.iter().copied()));
-    let mut yr = padded_range(chart.series.iter().flat_map(|s| s.y.iter().copied()));
+    let logarithmic;
+    let chart = if chart.log_x || chart.log_y {
+        logarithmic = log_axes(chart).map_err(fail)?;
+        &logarithmic
+    } else {
+        chart
+    };
+    let range = |given: Option<(f64, f64)>, values: &dyn Fn(&Series) -> &[f64]| match given {
+        Some((lo, hi)) => lo..hi,
+        None => padded_range(chart.series.iter().flat_map(|s| values(s).iter().copied())),
+    };
+    let mut xr = range(chart.x_range, &|s| &s.x);
+    let mut yr = range(chart.y_range, &|s| &s.y);
     if chart.equal_aspect {
         equalise(&mut xr, &mut yr, chart);
     }
@@ -211,6 +248,164 @@ fn svg_physical_size(svg: String, w: u32, h: u32, dpi: Option<u32>) -> String {
     let drawn = format!("<svg width=\"{w}\" height=\"{h}\"");
     let sized = format!("<svg width=\"{:.2}mm\" height=\"{:.2}mm\"", mm(w), mm(h));
     svg.replacen(&drawn, &sized, 1)
+}
+
+/// `chart` with the values and ranges of its logarithmic axes replaced by their base-10
+/// logarithms (drawn on linear axes whose ticks read 10^v); a value or bound that is not
+/// positive is an error naming it.
+fn log_axes(chart: &Chart) -> std::result::Result<Chart, String> {
+    let mut c = chart.clone();
+    let log = |v: &mut [f64], axis: &str, name: &str| {
+        if let Some(k) = v.iter().position(|&a| a <= 0.0) {
+            return Err(format!(
+                "series '{name}' has {axis}[{k}] = {}, which the logarithmic {axis} axis cannot show",
+                v[k]
+            ));
+        }
+        v.iter_mut().for_each(|a| *a = a.log10());
+        Ok(())
+    };
+    for (i, s) in c.series.iter_mut().enumerate() {
+        let name = label(s, i);
+        if chart.log_x {
+            log(&mut s.x, "x", &name)?;
+        }
+        if chart.log_y {
+            log(&mut s.y, "y", &name)?;
+        }
+    }
+    for (on, axis, r) in [
+        (c.log_x, "x", &mut c.x_range),
+        (c.log_y, "y", &mut c.y_range),
+    ] {
+        if let (true, Some((lo, hi))) = (on, *r) {
+            if lo <= 0.0 {
+                return Err(format!(
+                    "{axis}_range [{lo}, {hi}] must be positive on a logarithmic axis"
+                ));
+            }
+            *r = Some((lo.log10(), hi.log10()));
+        }
+    }
+    Ok(c)
+}
+
+/// Tick label on a logarithmic axis at log10 value `v`: decades as 0.01, 1, 100 or 1e-5,
+/// 1e6, values between them with two significant digits.
+fn log_tick_label(v: f64) -> String {
+    let x = 10f64.powf(v);
+    if (v - v.round()).abs() < 1e-9 {
+        let d = v.round() as i32;
+        if (-3..5).contains(&d) {
+            let decimals = (-d).max(0) as usize;
+            format!("{:.decimals$}", 10f64.powi(d))
+        } else {
+            format!("1e{d}")
+        }
+    } else {
+        significant(x, 2)
+    }
+}
+
+/// `x` with `digits` (1 to 17) significant digits: plain decimals for
+/// 0.001 <= |x| < 10^digits, scientific notation otherwise (the mantissa keeps its
+/// digits: 4.50e6 to 3); 0 is "0".
+pub(crate) fn significant(x: f64, digits: usize) -> String {
+    let digits = digits.clamp(1, 17);
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    // the exponent after rounding to `digits` (9.996 to 3 digits is 10.0)
+    let sci = format!("{x:.*e}", digits - 1);
+    let exp: i32 = sci
+        .rsplit_once('e')
+        .and_then(|(_, e)| e.parse().ok())
+        .unwrap_or(0);
+    if (-3..digits as i32).contains(&exp) {
+        let decimals = (digits as i32 - 1 - exp).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        sci
+    }
+}
+
+/// The part of the segment `a`–`b` inside the rectangle `xr` × `yr`, if any
+/// (Liang–Barsky: the segment's parameter range narrowed by each of the four borders).
+fn clip_segment(
+    a: (f64, f64),
+    b: (f64, f64),
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+) -> Option<((f64, f64), (f64, f64))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    let borders = [
+        (-dx, a.0 - xr.start),
+        (dx, xr.end - a.0),
+        (-dy, a.1 - yr.start),
+        (dy, yr.end - a.1),
+    ];
+    for (p, q) in borders {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+            if t0 > t1 {
+                return None;
+            }
+        }
+    }
+    let at = |t: f64| {
+        if t == 0.0 {
+            a
+        } else if t == 1.0 {
+            b
+        } else {
+            (a.0 + t * dx, a.1 + t * dy)
+        }
+    };
+    Some((at(t0), at(t1)))
+}
+
+/// The runs of the polyline `p` inside `xr` × `yr`: a segment that crosses a border is cut
+/// there, and a run ends where the line leaves the rectangle.
+fn clip_line(
+    p: &[(f64, f64)],
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    if let [only] = p {
+        if clip_segment(*only, *only, xr, yr).is_some() {
+            runs.push(vec![*only]);
+        }
+        return runs;
+    }
+    let mut open = false;
+    for w in p.windows(2) {
+        match clip_segment(w[0], w[1], xr, yr) {
+            None => open = false,
+            Some((a, b)) => {
+                match runs.last_mut() {
+                    Some(run) if open => run.push(b),
+                    _ => runs.push(vec![a, b]),
+                }
+                // a segment cut short has left the rectangle
+                open = b == w[1];
+            }
+        }
+    }
+    runs
 }
 
 /// The points of a line that a plot `columns` pixels wide shows. With more than four points
@@ -274,6 +469,23 @@ fn equalise(xr: &mut std::ops::Range<f64>, yr: &mut std::ops::Range<f64>, chart:
 
 /// Validate a chart before drawing; the message names the offending series.
 fn check(chart: &Chart) -> std::result::Result<(), String> {
+    for (axis, r) in [("x", chart.x_range), ("y", chart.y_range)] {
+        if let Some((lo, hi)) = r {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(format!(
+                    "{axis}_range [{lo}, {hi}] must be two finite values, the low one first"
+                ));
+            }
+        }
+    }
+    if !LINE_WIDTH_RANGE.contains(&chart.line_width) {
+        return Err(format!(
+            "line width {} is out of range; it must be {} to {} pixels",
+            chart.line_width,
+            LINE_WIDTH_RANGE.start(),
+            LINE_WIDTH_RANGE.end()
+        ));
+    }
     if let Some(dpi) = chart.dpi.filter(|d| !DPI_RANGE.contains(d)) {
         return Err(format!(
             "dpi {dpi} is out of range; it must be {} to {}",
@@ -413,9 +625,32 @@ fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(xr.clone(), yr.clone())?;
 
     let (xstep, ystep) = ((xr.end - xr.start) / 10.0, (yr.end - yr.start) / 10.0);
-    let xfmt = move |v: &f64| tick_label(*v, xstep);
-    let yfmt = move |v: &f64| tick_label(*v, ystep);
+    let (log_x, log_y) = (chart.log_x, chart.log_y);
+    let xfmt = move |v: &f64| {
+        if log_x {
+            log_tick_label(*v)
+        } else {
+            tick_label(*v, xstep)
+        }
+    };
+    let yfmt = move |v: &f64| {
+        if log_y {
+            log_tick_label(*v)
+        } else {
+            tick_label(*v, ystep)
+        }
+    };
+    // on a logarithmic axis, about one label a decade
+    let labels = |on: bool, r: &std::ops::Range<f64>| {
+        if on {
+            ((r.end - r.start).ceil() as usize + 1).clamp(3, 12)
+        } else {
+            10
+        }
+    };
     cc.configure_mesh()
+        .x_labels(labels(log_x, &xr))
+        .y_labels(labels(log_y, &yr))
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
         .axis_desc_style(("sans-serif", px(24.0)))
@@ -426,32 +661,40 @@ fn draw<DB: DrawingBackend>(
         .bold_line_style(RGBColor(205, 205, 205))
         .draw()?;
 
-    let stroke = px(3.0).max(1) as u32;
+    let stroke = (chart.line_width * u).round().max(1.0) as u32;
     let radius = px(5.0).max(2);
     let columns = cc.plotting_area().dim_in_pixel().0;
     for (i, s) in chart.series.iter().enumerate() {
-        let colour = PALETTE[i % PALETTE.len()];
+        let colour = s
+            .colour
+            .map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b));
         let pts = s.x.iter().copied().zip(s.y.iter().copied());
         let drawn = match s.style {
             Style::Line => {
-                let p = decimate(&s.x, &s.y, &xr, columns);
+                let runs = clip_line(&decimate(&s.x, &s.y, &xr, columns), &xr, &yr);
                 let style = colour.stroke_width(stroke);
                 match joins {
-                    Joins::Joined => cc.draw_series(LineSeries::new(p, style))?,
-                    Joins::Apart => {
-                        cc.draw_series(p.windows(2).map(|w| PathElement::new(w.to_vec(), style)))?
+                    Joins::Joined => {
+                        cc.draw_series(runs.into_iter().map(|run| PathElement::new(run, style)))?
                     }
+                    Joins::Apart => cc.draw_series(
+                        runs.iter()
+                            .flat_map(|run| run.windows(2))
+                            .map(|w| PathElement::new(w.to_vec(), style)),
+                    )?,
                 }
             }
-            Style::Points => {
-                cc.draw_series(pts.map(|p| Circle::new(p, radius, colour.filled())))?
-            }
+            Style::Points => cc.draw_series(
+                pts.filter(|p| clip_segment(*p, *p, &xr, &yr).is_some())
+                    .map(|p| Circle::new(p, radius, colour.filled())),
+            )?,
             Style::Segments => {
                 let p: Vec<(f64, f64)> = pts.collect();
                 let thin = (stroke / 2).max(1);
                 cc.draw_series(
                     p.chunks(2)
-                        .map(|c| PathElement::new(c.to_vec(), colour.stroke_width(thin))),
+                        .filter_map(|c| clip_segment(c[0], c[1], &xr, &yr))
+                        .map(|(a, b)| PathElement::new(vec![a, b], colour.stroke_width(thin))),
                 )?
             }
         };
@@ -747,6 +990,7 @@ mod tests {
             x: vec![0.0, 10.0, 10.0, 10.0, 10.0, 0.0, 0.0, 0.0],
             y: vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0],
             style: Style::Segments,
+            colour: None,
         };
         let chart = Chart {
             series: vec![square.clone()],
@@ -974,5 +1218,143 @@ mod tests {
         }
         assert_eq!(gappy, 0, "{gappy} pixel columns with gaps in the band");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Requirement (§3): a segment is cut where it crosses the plot's border (the cut point
+    /// on the segment's line), kept whole inside, dropped outside; a polyline that leaves
+    /// and re-enters is two runs.
+    #[test]
+    fn lines_are_cut_at_the_axes() {
+        let (xr, yr) = (0.0..10.0, 0.0..1.0);
+        assert_eq!(
+            clip_segment((1.0, 0.5), (2.0, 0.25), &xr, &yr),
+            Some(((1.0, 0.5), (2.0, 0.25)))
+        );
+        // from (5, 0.5) to (15, 1.5) leaves at x = 10 (y = 1.0 there as well)
+        let (a, b) = clip_segment((5.0, 0.5), (15.0, 1.5), &xr, &yr).unwrap();
+        assert_eq!(a, (5.0, 0.5));
+        assert!((b.0 - 10.0).abs() < 1e-12 && (b.1 - 1.0).abs() < 1e-12);
+        // from (-2, 0.2) to (2, 0.6) enters at x = 0, y = 0.4
+        let (a, _) = clip_segment((-2.0, 0.2), (2.0, 0.6), &xr, &yr).unwrap();
+        assert!(a.0.abs() < 1e-12 && (a.1 - 0.4).abs() < 1e-12);
+        assert_eq!(clip_segment((11.0, 0.5), (12.0, 0.5), &xr, &yr), None);
+        let zigzag = [(1.0, 0.5), (3.0, 2.0), (5.0, 0.5), (6.0, 0.5)];
+        let runs = clip_line(&zigzag, &xr, &yr);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        assert_eq!(runs[0][0], (1.0, 0.5));
+        assert_eq!(runs[1][runs[1].len() - 1], (6.0, 0.5));
+        assert_eq!(runs[1].len(), 3);
+    }
+
+    /// Requirement (§3): axis ranges, a logarithmic axis, line width and a series' own
+    /// colour: a y range cuts the line off at the axis (nothing drawn in the margins), a
+    /// wider line covers more pixels, a given colour is drawn as given, and a log axis
+    /// refuses a value it cannot show.
+    #[test]
+    fn ranges_log_axes_widths_and_colours() {
+        let dir = tmp_dir("layout");
+        let f = dir.join("r.png");
+        let x: Vec<f64> = (0..=100).map(f64::from).collect();
+        let y: Vec<f64> = x.iter().map(|v| v * v).collect();
+        let red = (230, 20, 20);
+        let base = Chart {
+            series: vec![Series {
+                colour: Some(red),
+                ..Series::line("", x.clone(), y.clone())
+            }],
+            width: 800,
+            height: 800,
+            ..Chart::default()
+        };
+        let pixels = |c: &Chart| {
+            line_chart(&f, c).unwrap();
+            let bytes = std::fs::read(&f).unwrap();
+            let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
+                .read_info()
+                .unwrap();
+            let mut rgb = vec![0; dec.output_buffer_size()];
+            dec.next_frame(&mut rgb).unwrap();
+            rgb.chunks(3)
+                .enumerate()
+                .filter(|(_, p)| *p == [red.0, red.1, red.2])
+                .map(|(k, _)| (k % 800, k / 800))
+                .collect::<Vec<(usize, usize)>>()
+        };
+        let full = pixels(&base);
+        assert!(full.len() > 500, "the given colour is drawn");
+        // y up to 2500 of 10000: the line leaves the plot at the top, at x = 50
+        let cut = pixels(&Chart {
+            y_range: Some((0.0, 2500.0)),
+            ..base.clone()
+        });
+        assert!(!cut.is_empty());
+        assert!(
+            cut.iter().all(|&(_, row)| row >= 24),
+            "drawn in the top margin"
+        );
+        let right = cut.iter().map(|p| p.0).max().unwrap();
+        let left = cut.iter().map(|p| p.0).min().unwrap();
+        // the plot spans 800 − 24 − 24 − 120 px over x from −4 to 104 (the data padded by
+        // 4 %): x = 50 is 50 / 108 of it right of x = 0, the line's first column
+        let at = left as f64 + 50.0 / 108.0 * (800.0 - 48.0 - 120.0);
+        assert!(
+            (right as f64 - at).abs() < 4.0,
+            "cut at column {right}, expected about {at}"
+        );
+        let thin = pixels(&Chart {
+            line_width: 1.0,
+            ..base.clone()
+        });
+        assert!(
+            thin.len() * 2 < full.len(),
+            "{} vs {}",
+            thin.len(),
+            full.len()
+        );
+        let log = Chart {
+            log_y: true,
+            x_range: Some((1.0, 100.0)),
+            ..base.clone()
+        };
+        assert_eq!(
+            line_chart(&f, &log).unwrap_err().to_string(),
+            format!(
+                "plot {}: series 'series 1' has y[0] = 0, which the logarithmic y axis cannot show",
+                f.display()
+            )
+        );
+        let positive = Chart {
+            series: vec![Series::line("", x[1..].to_vec(), y[1..].to_vec())],
+            ..log
+        };
+        line_chart(&f, &positive).unwrap();
+        assert_eq!(
+            line_chart(
+                &f,
+                &Chart {
+                    x_range: Some((5.0, 1.0)),
+                    ..base.clone()
+                }
+            )
+            .unwrap_err()
+            .to_string(),
+            format!(
+                "plot {}: x_range [5, 1] must be two finite values, the low one first",
+                f.display()
+            )
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn log_ticks_read_as_numbers() {
+        assert_eq!(log_tick_label(0.0), "1");
+        assert_eq!(log_tick_label(2.0), "100");
+        assert_eq!(log_tick_label(-2.0), "0.01");
+        assert_eq!(log_tick_label(-5.0), "1e-5");
+        assert_eq!(log_tick_label(6.0), "1e6");
+        assert_eq!(log_tick_label(0.5), "3.2");
+        assert_eq!(significant(4_520_300.0, 3), "4.52e6");
+        assert_eq!(significant(9.996, 3), "10.0");
     }
 }

@@ -119,9 +119,11 @@ fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Resu
         None if peak > 0.0 => 0.08 * size / peak,
         None => 1.0,
     };
+    // the structure in light grey under the mode shape
     let mut under = Series {
         name: "structure".into(),
         style: Style::Segments,
+        colour: Some((190, 190, 190)),
         ..Series::default()
     };
     let f = m.modes.freq(i)?;

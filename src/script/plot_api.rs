@@ -3,14 +3,28 @@
 
 use super::opts::{nums, Opts};
 use super::{doc, Api, OrRhai, Rr};
-use crate::plot::{line_chart, Chart, Series, Style, DEFAULT_SIZE};
+use crate::plot::{
+    line_chart, significant, Chart, Series, Style, DEFAULT_LINE_WIDTH, DEFAULT_SIZE,
+};
 use crate::{output, Error, Result};
 use rhai::{Array, Dynamic, Map};
 
 const PLOT_KEYS: &[&str] = &[
-    "file", "title", "x_label", "y_label", "series", "width", "height", "dpi",
+    "file",
+    "title",
+    "x_label",
+    "y_label",
+    "series",
+    "width",
+    "height",
+    "dpi",
+    "x_range",
+    "y_range",
+    "log_x",
+    "log_y",
+    "line_width",
 ];
-const SERIES_KEYS: &[&str] = &["name", "x", "y", "style"];
+const SERIES_KEYS: &[&str] = &["name", "x", "y", "style", "colour"];
 
 /// Register `plot`, `save_text`, the unit helpers and `fmt`.
 pub fn register(api: &mut Api) {
@@ -18,13 +32,17 @@ pub fn register(api: &mut Api) {
     api.reg(
         "plot",
         doc(
-            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style }], width, height, dpi }) -> path",
+            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style, colour }], width, height, dpi, x_range, y_range, log_x, log_y, line_width }) -> path",
             "Draw a chart into the output folder and return the path written.\n\
              `file` (required) is relative to the output folder (--out, default out/); its\n\
              extension chooses the format: .png or .svg (any other is an error).\n\
              `series` (required) is an array of maps, each with `x` and `y` (arrays of numbers\n\
              of equal length, integers or floats), an optional legend `name`, and `style`:\n\
-             \"line\" (default) or \"points\" (markers only, e.g. stay tension per cable).\n\
+             \"line\" (default) or \"points\" (markers only, e.g. stay tension per cable), and\n\
+             `colour` as \"#rrggbb\" (default: a colour-blind-safe palette in order).\n\
+             `x_range` and `y_range` ([low, high]) fix the axes, cutting off what lies\n\
+             outside; `log_x` and `log_y` (true/false) make an axis logarithmic (its values\n\
+             must be positive); `line_width` is pixels of an 800-pixel image (default 3).\n\
              `title`, `x_label`, `y_label` are optional text; `width` and `height` are pixels\n\
              (default 1200 x 800, 200 to 8000); `dpi` (10 to 2400) is recorded in the file so\n\
              that a report places it at width / dpi inches (every plot function takes these\n\
@@ -145,32 +163,14 @@ const UNITS: &[(&str, f64, &str, &str, &str)] = &[
     ),
 ];
 
-/// `x` with `digits` significant digits: plain decimals for 0.001 <= |x| < 10^digits,
-/// scientific notation otherwise (the mantissa keeps its digits: 4.50e6 to 3).
+/// `x` with `digits` significant digits (see [`significant`]); `digits` must be 1 to 17.
 fn fmt(x: f64, digits: usize) -> Result<String> {
     if !(1..=17).contains(&digits) {
         return Err(Error::input(format!(
             "fmt: digits must be 1 to 17, got {digits}"
         )));
     }
-    if !x.is_finite() {
-        return Ok(format!("{x}"));
-    }
-    if x == 0.0 {
-        return Ok("0".into());
-    }
-    // the exponent after rounding to `digits` (9.996 to 3 digits is 10.0)
-    let sci = format!("{x:.*e}", digits - 1);
-    let exp: i32 = sci
-        .rsplit_once('e')
-        .and_then(|(_, e)| e.parse().ok())
-        .unwrap_or(0);
-    if (-3..digits as i32).contains(&exp) {
-        let decimals = (digits as i32 - 1 - exp).max(0) as usize;
-        Ok(format!("{x:.decimals$}"))
-    } else {
-        Ok(sci)
-    }
+    Ok(significant(x, digits))
 }
 
 /// The file name and the chart described by a `plot` option map.
@@ -190,11 +190,26 @@ fn parse(m: &Map) -> Result<(String, Chart)> {
         .enumerate()
         .map(|(i, s)| series_from(s, &format!("plot: series[{i}]")))
         .collect::<Result<Vec<_>>>()?;
+    let pair = |k: &str| -> Result<Option<(f64, f64)>> {
+        match o.nums_opt(k)? {
+            None => Ok(None),
+            Some(v) if v.len() == 2 => Ok(Some((v[0], v[1]))),
+            Some(v) => Err(Error::input(format!(
+                "plot: '{k}' must be [low, high], got {} values",
+                v.len()
+            ))),
+        }
+    };
     let chart = Chart {
         title: text("title")?,
         x_label: text("x_label")?,
         y_label: text("y_label")?,
         series,
+        x_range: pair("x_range")?,
+        y_range: pair("y_range")?,
+        log_x: o.bool_or("log_x", false)?,
+        log_y: o.bool_or("log_y", false)?,
+        line_width: o.num_or("line_width", DEFAULT_LINE_WIDTH)?,
         ..Chart::default()
     };
     Ok((file, image_size(&o, chart)?))
@@ -240,12 +255,28 @@ fn series_from(v: &Dynamic, ctx: &str) -> Result<Series> {
             )))
         }
     };
+    let colour = match o.str_opt("colour")? {
+        None => None,
+        Some(c) => Some(hex_colour(&c).ok_or_else(|| {
+            Error::input(format!(
+                "{ctx}: 'colour' must be \"#rrggbb\" (six hex digits), got \"{c}\""
+            ))
+        })?),
+    };
     Ok(Series {
+        colour,
         name: o.str_opt("name")?.unwrap_or_default(),
         x: nums(o.req("x")?, &format!("{ctx}: 'x'"))?,
         y: nums(o.req("y")?, &format!("{ctx}: 'y'"))?,
         style,
     })
+}
+
+/// `#rrggbb` as (red, green, blue).
+fn hex_colour(c: &str) -> Option<(u8, u8, u8)> {
+    let hex = c.strip_prefix('#').filter(|h| h.len() == 6)?;
+    let byte = |k: usize| u8::from_str_radix(hex.get(k..k + 2)?, 16).ok();
+    Some((byte(0)?, byte(2)?, byte(4)?))
 }
 
 #[cfg(test)]
@@ -288,11 +319,11 @@ mod tests {
         let err = |src: &str| eval(src).1.unwrap_err();
         assert_eq!(
             err(r#"plot(#{ series: [] })"#),
-            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height, dpi"
+            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height, dpi, x_range, y_range, log_x, log_y, line_width"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", colour: 1, series: [] })"#),
-            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height, dpi"
+            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height, dpi, x_range, y_range, log_x, log_y, line_width"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", series: 3 })"#),
@@ -300,7 +331,7 @@ mod tests {
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", series: [#{ x: [0], y: [0] }, #{ x: [1] }] })"#),
-            "t:1:1: plot: series[1]: missing key 'y'; accepted keys: name, x, y, style"
+            "t:1:1: plot: series[1]: missing key 'y'; accepted keys: name, x, y, style, colour"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", series: [#{ x: [0, "a"], y: [0, 1] }] })"#),
@@ -414,6 +445,35 @@ mod tests {
             eval("fmt(1.5, 0)").1.unwrap_err(),
             "t:1:1: fmt: digits must be 1 to 17, got 0"
         );
+    }
+
+    /// Requirement (issue 15 §3): plot takes axis ranges, log axes, a line width and a
+    /// series colour, and names the bad ones.
+    #[test]
+    fn plot_layout_options() {
+        let (dir, r) = eval(
+            r##"plot(#{ file: "psd.png", log_x: true, log_y: true, x_range: [0.01, 10],
+                       line_width: 1.5,
+                       series: [#{ name: "S", x: [0.01, 0.1, 1, 10], y: [1e-4, 1e-5, 1e-7, 1e-9],
+                                   colour: "#1a2B3c" }] })"##,
+        );
+        assert_eq!(
+            r.unwrap().into_string().unwrap(),
+            dir.join("psd.png").display().to_string()
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+        let err = |src: &str| eval(src).1.unwrap_err();
+        assert_eq!(
+            err(r##"plot(#{ file: "a.png", series: [#{ x: [0], y: [0], colour: "red" }] })"##),
+            "t:1:1: plot: series[0]: 'colour' must be \"#rrggbb\" (six hex digits), got \"red\""
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", x_range: [0, 1, 2], series: [#{ x: [0], y: [0] }] })"#),
+            "t:1:1: plot: 'x_range' must be [low, high], got 3 values"
+        );
+        assert_eq!(super::hex_colour("#1a2B3c"), Some((0x1a, 0x2b, 0x3c)));
+        assert_eq!(super::hex_colour("#1a2B3"), None);
+        assert_eq!(super::hex_colour("1a2B3c0"), None);
     }
 
     #[test]

@@ -1133,8 +1133,8 @@ print(p.f.len());"#,
         "plot_psd",
         doc(
             "plot_psd(irr, #{ file, component, segment, width, height, dpi }) -> path",
-            "Plot the Welch PSD of a sample's component against its target spectrum (log10 of \
-             both against log10 f) into `file` in the output folder. Image options as for \
+            "Plot the Welch PSD of a sample's component against its target spectrum (both axes \
+             logarithmic) into `file` in the output folder. Image options as for \
              `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
             r#"let irr = irregularity(#{ spectrum: "fra5", seed: 3, length: 3000.0 });
 plot_psd(irr, #{ file: "psd.png", component: "profile" });"#,
@@ -1152,16 +1152,18 @@ plot_psd(irr, #{ file: "psd.png", component: "profile" });"#,
             let name = o.str_opt("component").rhai()?.unwrap_or("profile".into());
             let c = component_index(&irr, &name).rhai()?;
             let (f, s, t) = psd_data(&irr, c, o.num_or("segment", 200.0).rhai()?).rhai()?;
-            let lf: Vec<f64> = f.iter().map(|x| x.log10()).collect();
-            let lg = |v: &[f64]| v.iter().map(|x| x.max(1e-30).log10()).collect::<Vec<f64>>();
+            // a zero has no place on a log axis: floored far below any track spectrum
+            let positive = |v: &[f64]| v.iter().map(|x| x.max(1e-30)).collect::<Vec<f64>>();
             let chart = Chart {
                 title: format!("PSD of {name}"),
-                x_label: "log10 f (cycles/m)".into(),
-                y_label: "log10 S (m²/(cycles/m))".into(),
+                x_label: "f (cycles/m)".into(),
+                y_label: "S (m²/(cycles/m))".into(),
                 series: vec![
-                    Series::line("Welch estimate", lf.clone(), lg(&s)),
-                    Series::line("target", lf, lg(&t)),
+                    Series::line("Welch estimate", f.clone(), positive(&s)),
+                    Series::line("target", f, positive(&t)),
                 ],
+                log_x: true,
+                log_y: true,
                 ..Chart::default()
             };
             let chart = super::plot_api::image_size(&o, chart).rhai()?;
