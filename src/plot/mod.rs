@@ -202,11 +202,31 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
         Some((lo, hi)) => lo..hi,
         None => padded_range(chart.series.iter().flat_map(|s| values(s).iter().copied())),
     };
-    let mut xr = range(chart.x_range, &|s| &s.x);
-    let mut yr = range(chart.y_range, &|s| &s.y);
+    let (x0, y0) = (
+        range(chart.x_range, &|s| &s.x),
+        range(chart.y_range, &|s| &s.y),
+    );
+    let (mut xr, mut yr) = (x0.clone(), y0.clone());
     if chart.equal_aspect {
-        equalise(&mut xr, &mut yr, chart);
+        equalise(&mut xr, &mut yr, chart, 0);
     }
+    // The legend goes in the corner with the fewest points, or, when every corner has
+    // some, to the right of the plot (which then narrows).
+    let legend = if chart.series.len() > 1 || chart.series.iter().any(|s| !s.name.is_empty()) {
+        match legend_corner(chart, &xr, &yr) {
+            (corner, 0) => Legend::Inside(corner),
+            _ => {
+                let width = legend_width(chart);
+                if chart.equal_aspect {
+                    (xr, yr) = (x0, y0);
+                    equalise(&mut xr, &mut yr, chart, width);
+                }
+                Legend::Outside(width)
+            }
+        }
+    } else {
+        Legend::Off
+    };
     for (axis, r) in [("x", &xr), ("y", &yr)] {
         if !(r.end - r.start).is_finite() {
             return Err(fail(format!(
@@ -221,7 +241,8 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
             let mut rgb = vec![255u8; w as usize * h as usize * 3];
             {
                 let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-                draw(&root, chart, xr, yr, Joins::Apart).map_err(|e| failed(e.to_string()))?;
+                draw(&root, chart, xr, yr, Joins::Apart, legend)
+                    .map_err(|e| failed(e.to_string()))?;
                 root.present().map_err(|e| failed(e.to_string()))?;
             }
             encode_png(&rgb, w, h, chart.dpi).map_err(fail)?
@@ -230,7 +251,8 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                draw(&root, chart, xr, yr, Joins::Joined).map_err(|e| failed(e.to_string()))?;
+                draw(&root, chart, xr, yr, Joins::Joined, legend)
+                    .map_err(|e| failed(e.to_string()))?;
                 root.present().map_err(|e| failed(e.to_string()))?;
             }
             svg_physical_size(svg, w, h, chart.dpi).into_bytes()
@@ -449,11 +471,17 @@ fn decimate(x: &[f64], y: &[f64], xr: &std::ops::Range<f64>, columns: u32) -> Ve
 }
 
 /// Widen the narrower range so that one unit spans as many pixels on both axes (the plot
-/// area is the image less the margins and label areas `draw` reserves).
-fn equalise(xr: &mut std::ops::Range<f64>, yr: &mut std::ops::Range<f64>, chart: &Chart) {
+/// area is the image less the margins and label areas `draw` reserves, and less
+/// `legend` pixels on the right for a legend outside).
+fn equalise(
+    xr: &mut std::ops::Range<f64>,
+    yr: &mut std::ops::Range<f64>,
+    chart: &Chart,
+    legend: u32,
+) {
     let u = f64::from(chart.height.min(chart.width)) / 800.0;
     let title = if chart.title.is_empty() { 0.0 } else { 50.0 };
-    let w = f64::from(chart.width) - u * (48.0 + 120.0);
+    let w = f64::from(chart.width) - u * (48.0 + 120.0) - f64::from(legend);
     let h = f64::from(chart.height) - u * (48.0 + 70.0 + title);
     let (sx, sy) = ((xr.end - xr.start) / w, (yr.end - yr.start) / h);
     let widen = |r: &mut std::ops::Range<f64>, len: f64| {
@@ -596,6 +624,33 @@ enum Joins {
     Apart,
 }
 
+/// Where the legend goes.
+enum Legend {
+    /// No legend (one unnamed series).
+    Off,
+    /// In a corner of the plot.
+    Inside(SeriesLabelPosition),
+    /// Right of the plot, in a margin this many pixels wide.
+    Outside(u32),
+}
+
+/// The width of the legend box, pixels: its widest label, the marker and the margins
+/// `draw` gives it.
+fn legend_width(chart: &Chart) -> u32 {
+    let u = f64::from(chart.height.min(chart.width)) / 800.0;
+    let font = ("sans-serif", (20.0 * u).round()).into_font();
+    let text = chart
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| font.box_size(&label(s, i)).map_or(0, |b| b.0))
+        .max()
+        .unwrap_or(0);
+    // marker 28, the gap after it, the box's margins of 12 each side and a gap of 16 from
+    // the plot, at an 800-pixel image
+    text + (u * (28.0 + 10.0 + 24.0 + 16.0)).round() as u32
+}
+
 /// Draw the whole chart on `root`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -603,6 +658,7 @@ fn draw<DB: DrawingBackend>(
     xr: std::ops::Range<f64>,
     yr: std::ops::Range<f64>,
     joins: Joins,
+    legend: Legend,
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
     // Text scales with the image so that small and large charts look alike.
@@ -618,8 +674,13 @@ fn draw<DB: DrawingBackend>(
             ("sans-serif", px(34.0), FontStyle::Bold),
         );
     }
+    let right = match legend {
+        Legend::Outside(w) => px(24.0) + w as i32,
+        _ => px(24.0),
+    };
     let mut cc = builder
         .margin(px(24.0))
+        .margin_right(right)
         .x_label_area_size(px(70.0))
         .y_label_area_size(px(120.0))
         .build_cartesian_2d(xr.clone(), yr.clone())?;
@@ -665,9 +726,7 @@ fn draw<DB: DrawingBackend>(
     let radius = px(5.0).max(2);
     let columns = cc.plotting_area().dim_in_pixel().0;
     for (i, s) in chart.series.iter().enumerate() {
-        let colour = s
-            .colour
-            .map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b));
+        let colour = colour_of(s, i);
         let pts = s.x.iter().copied().zip(s.y.iter().copied());
         let drawn = match s.style {
             Style::Line => {
@@ -708,9 +767,43 @@ fn draw<DB: DrawingBackend>(
                 Style::Points => Circle::new((x + px(14.0), y), radius, colour.filled()).into_dyn(),
             });
     }
-    if chart.series.len() > 1 || chart.series.iter().any(|s| !s.name.is_empty()) {
+    let position = match legend {
+        Legend::Off => return Ok(()),
+        Legend::Inside(corner) => corner,
+        Legend::Outside(width) => {
+            // plotters clips a legend to the plot, so this one is drawn on the image
+            let (xs, ys) = cc.plotting_area().get_pixel_range();
+            let (x0, y0) = (xs.end + px(16.0), ys.start);
+            let (pad, row) = (px(12.0), px(30.0));
+            let x1 = x0 + width as i32 - px(16.0);
+            let y1 = y0 + 2 * pad + row * chart.series.len() as i32;
+            root.draw(&Rectangle::new([(x0, y0), (x1, y1)], WHITE.filled()))?;
+            root.draw(&Rectangle::new([(x0, y0), (x1, y1)], BLACK.stroke_width(1)))?;
+            for (i, s) in chart.series.iter().enumerate() {
+                let colour = colour_of(s, i);
+                let y = y0 + pad + row * i as i32 + row / 2;
+                let x = x0 + pad;
+                match s.style {
+                    Style::Points => {
+                        root.draw(&Circle::new((x + px(14.0), y), radius, colour.filled()))?
+                    }
+                    Style::Line | Style::Segments => root.draw(&PathElement::new(
+                        vec![(x, y), (x + px(28.0), y)],
+                        colour.stroke_width(stroke),
+                    ))?,
+                }
+                root.draw(&Text::new(
+                    label(s, i),
+                    (x + px(38.0), y - px(11.0)),
+                    ("sans-serif", px(20.0)).into_font(),
+                ))?;
+            }
+            return Ok(());
+        }
+    };
+    {
         cc.configure_series_labels()
-            .position(legend_corner(chart, &xr, &yr))
+            .position(position)
             .label_font(("sans-serif", px(20.0)))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
@@ -720,16 +813,23 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The corner of the plot where the legend hides the fewest data points: count the points
-/// in a box of a quarter of each range at every corner (upper right wins ties).
+/// The colour series `i` is drawn in: its own, or the palette's for its place.
+fn colour_of(s: &Series, i: usize) -> RGBColor {
+    s.colour
+        .map_or(PALETTE[i % PALETTE.len()], |(r, g, b)| RGBColor(r, g, b))
+}
+
+/// The corner of the plot where the legend hides the fewest data points, and their count:
+/// count the points in a box of a quarter of each range at every corner (upper right wins
+/// ties).
 fn legend_corner(
     chart: &Chart,
     xr: &std::ops::Range<f64>,
     yr: &std::ops::Range<f64>,
-) -> SeriesLabelPosition {
+) -> (SeriesLabelPosition, usize) {
     let quarter = |r: &std::ops::Range<f64>, v: f64| {
         let t = (v - r.start) / (r.end - r.start);
-        (t < 0.25, t > 0.75)
+        ((0.0..0.25).contains(&t), t > 0.75 && t <= 1.0)
     };
     // Upper right, upper left, lower right, lower left.
     let mut n = [0usize; 4];
@@ -744,12 +844,14 @@ fn legend_corner(
             }
         }
     }
-    match (0..4).min_by_key(|&k| n[k]) {
-        Some(1) => SeriesLabelPosition::UpperLeft,
-        Some(2) => SeriesLabelPosition::LowerRight,
-        Some(3) => SeriesLabelPosition::LowerLeft,
+    let best = (0..4).min_by_key(|&k| n[k]).unwrap_or(0);
+    let corner = match best {
+        1 => SeriesLabelPosition::UpperLeft,
+        2 => SeriesLabelPosition::LowerRight,
+        3 => SeriesLabelPosition::LowerLeft,
         _ => SeriesLabelPosition::UpperRight,
-    }
+    };
+    (corner, n[best])
 }
 
 /// Encode an RGB8 buffer as PNG bytes, recording `dpi` (as pixels per metre) if given.
@@ -947,7 +1049,7 @@ mod tests {
         let corner = |c: &Chart| {
             let xr = padded_range(c.series[0].x.iter().copied());
             let yr = padded_range(c.series[0].y.iter().copied());
-            legend_corner(c, &xr, &yr)
+            legend_corner(c, &xr, &yr).0
         };
         let rising: Vec<f64> = (0..=10).map(f64::from).collect();
         let falling: Vec<f64> = rising.iter().map(|v| 10.0 - v).collect();
@@ -1007,7 +1109,7 @@ mod tests {
                 > 100
         );
         let (mut xr, mut yr) = (0.0..10.0, 0.0..1.0);
-        equalise(&mut xr, &mut yr, &chart);
+        equalise(&mut xr, &mut yr, &chart, 0);
         let u = 1.0;
         let w = 1200.0 - u * 168.0;
         let h = 800.0 - u * 118.0;
@@ -1356,5 +1458,59 @@ mod tests {
         assert_eq!(log_tick_label(0.5), "3.2");
         assert_eq!(significant(4_520_300.0, 3), "4.52e6");
         assert_eq!(significant(9.996, 3), "10.0");
+    }
+
+    /// Requirement (§3): when data fill every corner of the plot (a dense band), the legend
+    /// goes right of the plot and hides none of it; otherwise it stays in the emptiest
+    /// corner.
+    #[test]
+    fn the_legend_moves_out_of_the_data() {
+        let dir = tmp_dir("legend");
+        let x: Vec<f64> = (0..20_000).map(|i| f64::from(i) * 5e-4).collect();
+        let band: Vec<f64> = x
+            .iter()
+            .map(|t| (2.0 * std::f64::consts::PI * 50.0 * t).sin())
+            .collect();
+        let chart = Chart {
+            series: vec![Series::line("deck acceleration", x, band)],
+            width: 900,
+            height: 500,
+            ..Chart::default()
+        };
+        let f = dir.join("band.png");
+        line_chart(&f, &chart).unwrap();
+        let bytes = std::fs::read(&f).unwrap();
+        let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
+            .read_info()
+            .unwrap();
+        let mut rgb = vec![0; dec.output_buffer_size()];
+        dec.next_frame(&mut rgb).unwrap();
+        let columns = |c: [u8; 3]| {
+            rgb.chunks(3)
+                .enumerate()
+                .filter(|(_, p)| *p == c)
+                .map(|(k, _)| k % 900)
+                .collect::<Vec<usize>>()
+        };
+        let c = PALETTE[0];
+        let mut coloured = columns([c.0, c.1, c.2]);
+        coloured.sort_unstable();
+        coloured.dedup();
+        // the band's columns, a gap, then the legend's marker right of the plot
+        let gap = coloured
+            .windows(2)
+            .find(|w| w[1] - w[0] > 10)
+            .expect("no legend marker apart from the data");
+        let (data_right, marker_left) = (gap[0], gap[1]);
+        let boxed = columns([0, 0, 0])
+            .into_iter()
+            .filter(|&k| k > data_right)
+            .count();
+        assert!(
+            boxed > 100,
+            "no legend box right of the data (last data column {data_right})"
+        );
+        assert!(marker_left > data_right + 10);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
