@@ -3,12 +3,14 @@
 //! `sans-serif` and its viewer supplies the glyphs).
 //!
 //! A [`Chart`] holds any number of [`Series`], each drawn as a line (histories, deflection
-//! lines) or as points (one value per cable, per mode); [`line_chart`] draws it into a file.
+//! lines) or as points (one value per cable, per mode); [`line_chart`] draws it into a file
+//! and [`figure`] stacks several as panels on one x axis.
 
 use crate::{output, Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::register_font;
+use std::borrow::Cow;
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -186,26 +188,170 @@ fn ensure_font() -> Result<()> {
 /// or a series has a name. A line with more points than the plot has pixel columns is
 /// drawn from the points each column shows (see [`decimate`]).
 pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
+    render(path, "", &[chart], (chart.width, chart.height), chart.dpi)
+}
+
+/// Charts stacked as panels on one x axis in one image (deck acceleration, stay tension
+/// and wheel forces over one time axis).
+#[derive(Debug, Clone, Default)]
+pub struct Figure {
+    /// Title above the panels.
+    pub title: String,
+    /// The panels, top to bottom. Each keeps its title, y label, series, y range and log
+    /// y axis; the x range is the first panel's `x_range` or spans every panel's data,
+    /// the first panel's `log_x` and `line_width` hold for all, and only the bottom
+    /// panel's x label is drawn.
+    pub panels: Vec<Chart>,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Resolution the file records, as [`Chart::dpi`].
+    pub dpi: Option<u32>,
+}
+
+/// Draw `fig` into the file `path`, as [`line_chart`] draws a chart.
+pub fn figure(path: &Path, fig: &Figure) -> Result<()> {
+    let panels: Vec<&Chart> = fig.panels.iter().collect();
+    render(path, &fig.title, &panels, (fig.width, fig.height), fig.dpi)
+}
+
+/// Draw `panels` under `title` into the file `path` of `size` pixels.
+fn render(
+    path: &Path,
+    title: &str,
+    panels: &[&Chart],
+    (w, h): (u32, u32),
+    dpi: Option<u32>,
+) -> Result<()> {
     let file = path.display();
     let fail = |msg: String| Error::input(format!("plot {file}: {msg}"));
     let format = Format::of(path).map_err(fail)?;
-    check(chart).map_err(fail)?;
-    ensure_font()?;
-    let logarithmic;
-    let chart = if chart.log_x || chart.log_y {
-        logarithmic = log_axes(chart).map_err(fail)?;
-        &logarithmic
-    } else {
-        chart
+    check_image(w, h, dpi).map_err(fail)?;
+    let n = panels.len();
+    if n == 0 {
+        return Err(fail("no panels to draw".into()));
+    }
+    let in_panel = |k: usize, msg: String| {
+        if n > 1 {
+            fail(format!("panel {k}: {msg}"))
+        } else {
+            fail(msg)
+        }
     };
+    for (k, c) in panels.iter().enumerate() {
+        check(c).map_err(|m| in_panel(k, m))?;
+    }
+    ensure_font()?;
+    // Text scales with the image so that small and large charts look alike; a panel
+    // counts as half its height.
+    let u = f64::from(w)
+        .min(2.0 * f64::from(h) / n as f64)
+        .min(f64::from(w.min(h)))
+        / 800.0;
+    // every panel takes the figure's x axis and line width, the first panel's
+    let first = panels[0];
+    let mut logged = Vec::with_capacity(n);
+    for (k, &c) in panels.iter().enumerate() {
+        let figures = c.x_range == first.x_range
+            && c.log_x == first.log_x
+            && c.line_width == first.line_width;
+        let mut p = if figures {
+            Cow::Borrowed(c)
+        } else {
+            Cow::Owned(Chart {
+                x_range: first.x_range,
+                log_x: first.log_x,
+                line_width: first.line_width,
+                ..c.clone()
+            })
+        };
+        if p.log_x || p.log_y {
+            p = Cow::Owned(log_axes(&p).map_err(|m| in_panel(k, m))?);
+        }
+        logged.push(p);
+    }
+    // the panels' common x range
+    let shared = (n > 1).then(|| match logged[0].x_range {
+        Some((lo, hi)) => lo..hi,
+        None => padded_range(
+            logged
+                .iter()
+                .flat_map(|c| c.series.iter().flat_map(|s| s.x.iter().copied())),
+        ),
+    });
+    let mut framed = Vec::with_capacity(n);
+    for (k, c) in logged.iter().enumerate() {
+        let (xr, yr, legend) = frame(c, shared.clone(), u).map_err(|m| in_panel(k, m))?;
+        framed.push(Panel {
+            chart: c,
+            xr,
+            yr,
+            legend,
+            bottom: k + 1 == n,
+            right: 0,
+        });
+    }
+    // stacked plots line up: each keeps room for the widest legend beside a plot
+    let right = framed
+        .iter()
+        .map(|p| match p.legend {
+            Legend::Outside(w) => w,
+            _ => 0,
+        })
+        .max()
+        .unwrap_or(0);
+    framed.iter_mut().for_each(|p| p.right = right);
+    let failed = |e: String| fail(format!("drawing failed: {e}"));
+    let bytes = match format {
+        Format::Png => {
+            let mut rgb = vec![255u8; w as usize * h as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+                draw_panels(&root, title, framed, Joins::Apart, u)
+                    .map_err(|e| failed(e.to_string()))?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
+            encode_png(&rgb, w, h, dpi).map_err(fail)?
+        }
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                draw_panels(&root, title, framed, Joins::Joined, u)
+                    .map_err(|e| failed(e.to_string()))?;
+                root.present().map_err(|e| failed(e.to_string()))?;
+            }
+            svg_physical_size(svg, w, h, dpi).into_bytes()
+        }
+    };
+    output::write_atomic(path, &bytes)
+}
+
+/// A chart ready to draw: on its axes' scales, with its ranges and its legend's place.
+struct Panel<'a> {
+    chart: &'a Chart,
+    xr: std::ops::Range<f64>,
+    yr: std::ops::Range<f64>,
+    legend: Legend,
+    /// The bottom panel (or the only chart), which carries the x axis's label.
+    bottom: bool,
+    /// Pixels kept right of the plot for legends there (the same in every panel).
+    right: u32,
+}
+
+/// The ranges of `chart` (x `shared` by panels, if given) and its legend's place.
+fn frame(
+    chart: &Chart,
+    shared: Option<std::ops::Range<f64>>,
+    u: f64,
+) -> std::result::Result<(std::ops::Range<f64>, std::ops::Range<f64>, Legend), String> {
     let range = |given: Option<(f64, f64)>, values: &dyn Fn(&Series) -> &[f64]| match given {
         Some((lo, hi)) => lo..hi,
         None => padded_range(chart.series.iter().flat_map(|s| values(s).iter().copied())),
     };
-    let (x0, y0) = (
-        range(chart.x_range, &|s| &s.x),
-        range(chart.y_range, &|s| &s.y),
-    );
+    let x0 = shared.unwrap_or_else(|| range(chart.x_range, &|s| &s.x));
+    let y0 = range(chart.y_range, &|s| &s.y);
     let (mut xr, mut yr) = (x0.clone(), y0.clone());
     if chart.equal_aspect {
         equalise(&mut xr, &mut yr, chart, 0);
@@ -216,7 +362,7 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
         match legend_corner(chart, &xr, &yr) {
             (corner, 0) => Legend::Inside(corner),
             _ => {
-                let width = legend_width(chart);
+                let width = legend_width(chart, u);
                 if chart.equal_aspect {
                     (xr, yr) = (x0, y0);
                     equalise(&mut xr, &mut yr, chart, width);
@@ -229,36 +375,32 @@ pub fn line_chart(path: &Path, chart: &Chart) -> Result<()> {
     };
     for (axis, r) in [("x", &xr), ("y", &yr)] {
         if !(r.end - r.start).is_finite() {
-            return Err(fail(format!(
-                "the {axis} values span too wide a range to plot"
-            )));
+            return Err(format!("the {axis} values span too wide a range to plot"));
         }
     }
-    let (w, h) = (chart.width, chart.height);
-    let failed = |e: String| fail(format!("drawing failed: {e}"));
-    let bytes = match format {
-        Format::Png => {
-            let mut rgb = vec![255u8; w as usize * h as usize * 3];
-            {
-                let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-                draw(&root, chart, xr, yr, Joins::Apart, legend)
-                    .map_err(|e| failed(e.to_string()))?;
-                root.present().map_err(|e| failed(e.to_string()))?;
-            }
-            encode_png(&rgb, w, h, chart.dpi).map_err(fail)?
-        }
-        Format::Svg => {
-            let mut svg = String::new();
-            {
-                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                draw(&root, chart, xr, yr, Joins::Joined, legend)
-                    .map_err(|e| failed(e.to_string()))?;
-                root.present().map_err(|e| failed(e.to_string()))?;
-            }
-            svg_physical_size(svg, w, h, chart.dpi).into_bytes()
-        }
+    Ok((xr, yr, legend))
+}
+
+/// Draw the title and the panels, stacked, on `root`.
+fn draw_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    panels: Vec<Panel>,
+    joins: Joins,
+    u: f64,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let area = if title.is_empty() {
+        root.clone()
+    } else {
+        let size = (34.0 * u).round() as i32;
+        root.titled(title, ("sans-serif", size, FontStyle::Bold))?
     };
-    output::write_atomic(path, &bytes)
+    let n = panels.len();
+    for (p, a) in panels.into_iter().zip(area.split_evenly((n, 1))) {
+        draw(&a, p, joins, u, n > 1)?;
+    }
+    Ok(())
 }
 
 /// `svg` with its width and height in millimetres at `dpi` (the view box stays in pixels),
@@ -495,6 +637,25 @@ fn equalise(
     }
 }
 
+/// Validate an image's size and resolution.
+fn check_image(w: u32, h: u32, dpi: Option<u32>) -> std::result::Result<(), String> {
+    if let Some(dpi) = dpi.filter(|d| !DPI_RANGE.contains(d)) {
+        return Err(format!(
+            "dpi {dpi} is out of range; it must be {} to {}",
+            DPI_RANGE.start(),
+            DPI_RANGE.end()
+        ));
+    }
+    if !SIZE_RANGE.contains(&w) || !SIZE_RANGE.contains(&h) {
+        return Err(format!(
+            "size {w}x{h} is out of range; width and height must be {} to {} pixels",
+            SIZE_RANGE.start(),
+            SIZE_RANGE.end()
+        ));
+    }
+    Ok(())
+}
+
 /// Validate a chart before drawing; the message names the offending series.
 fn check(chart: &Chart) -> std::result::Result<(), String> {
     for (axis, r) in [("x", chart.x_range), ("y", chart.y_range)] {
@@ -512,22 +673,6 @@ fn check(chart: &Chart) -> std::result::Result<(), String> {
             chart.line_width,
             LINE_WIDTH_RANGE.start(),
             LINE_WIDTH_RANGE.end()
-        ));
-    }
-    if let Some(dpi) = chart.dpi.filter(|d| !DPI_RANGE.contains(d)) {
-        return Err(format!(
-            "dpi {dpi} is out of range; it must be {} to {}",
-            DPI_RANGE.start(),
-            DPI_RANGE.end()
-        ));
-    }
-    if !SIZE_RANGE.contains(&chart.width) || !SIZE_RANGE.contains(&chart.height) {
-        return Err(format!(
-            "size {}x{} is out of range; width and height must be {} to {} pixels",
-            chart.width,
-            chart.height,
-            SIZE_RANGE.start(),
-            SIZE_RANGE.end()
         ));
     }
     if chart.series.is_empty() {
@@ -636,8 +781,7 @@ enum Legend {
 
 /// The width of the legend box, pixels: its widest label, the marker and the margins
 /// `draw` gives it.
-fn legend_width(chart: &Chart) -> u32 {
-    let u = f64::from(chart.height.min(chart.width)) / 800.0;
+fn legend_width(chart: &Chart, u: f64) -> u32 {
     let font = ("sans-serif", (20.0 * u).round()).into_font();
     let text = chart
         .series
@@ -651,37 +795,42 @@ fn legend_width(chart: &Chart) -> u32 {
     text + (u * (28.0 + 10.0 + 24.0 + 16.0)).round() as u32
 }
 
-/// Draw the whole chart on `root`.
+/// Draw one chart (a panel of a figure if `stacked`) on `root`, text scaled by `u`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    chart: &Chart,
-    xr: std::ops::Range<f64>,
-    yr: std::ops::Range<f64>,
+    panel: Panel,
     joins: Joins,
-    legend: Legend,
+    u: f64,
+    stacked: bool,
 ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
-    // Text scales with the image so that small and large charts look alike.
-    let u = f64::from(chart.height.min(chart.width)) / 800.0;
+    let Panel {
+        chart,
+        xr,
+        yr,
+        legend,
+        bottom,
+        right,
+    } = panel;
     let px = |p: f64| (p * u).round() as i32;
     let mut builder = ChartBuilder::on(root);
     if !chart.title.is_empty() {
-        // Without a title no space is reserved for one.
+        // Without a title no space is reserved for one; a panel's is smaller.
+        let size = if stacked { px(24.0) } else { px(34.0) };
         builder.caption(
             &chart.title,
             // (plotters' `.style()` keeps the regular face; a (family, size, style) tuple
             // loads the bold one.)
-            ("sans-serif", px(34.0), FontStyle::Bold),
+            ("sans-serif", size, FontStyle::Bold),
         );
     }
-    let right = match legend {
-        Legend::Outside(w) => px(24.0) + w as i32,
-        _ => px(24.0),
-    };
+    let right = px(24.0) + right as i32;
+    // panels above the bottom one show the x axis's ticks only
+    let x_area = if bottom { px(70.0) } else { px(40.0) };
+    let x_desc = if bottom { chart.x_label.as_str() } else { "" };
     let mut cc = builder
-        .margin(px(24.0))
+        .margin(if stacked { px(12.0) } else { px(24.0) })
         .margin_right(right)
-        .x_label_area_size(px(70.0))
+        .x_label_area_size(x_area)
         .y_label_area_size(px(120.0))
         .build_cartesian_2d(xr.clone(), yr.clone())?;
 
@@ -712,7 +861,7 @@ fn draw<DB: DrawingBackend>(
     cc.configure_mesh()
         .x_labels(labels(log_x, &xr))
         .y_labels(labels(log_y, &yr))
-        .x_desc(&chart.x_label)
+        .x_desc(x_desc)
         .y_desc(&chart.y_label)
         .axis_desc_style(("sans-serif", px(24.0)))
         .label_style(("sans-serif", px(19.0)))
@@ -772,8 +921,10 @@ fn draw<DB: DrawingBackend>(
         Legend::Inside(corner) => corner,
         Legend::Outside(width) => {
             // plotters clips a legend to the plot, so this one is drawn on the image
+            // (the plot's pixel range is the image's; `root` may be a panel of it)
             let (xs, ys) = cc.plotting_area().get_pixel_range();
-            let (x0, y0) = (xs.end + px(16.0), ys.start);
+            let base = root.get_base_pixel();
+            let (x0, y0) = (xs.end - base.0 + px(16.0), ys.start - base.1);
             let (pad, row) = (px(12.0), px(30.0));
             let x1 = x0 + width as i32 - px(16.0);
             let y1 = y0 + 2 * pad + row * chart.series.len() as i32;
@@ -1511,6 +1662,69 @@ mod tests {
             "no legend box right of the data (last data column {data_right})"
         );
         assert!(marker_left > data_right + 10);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Requirement (§3): the panels of a figure share one x axis: a panel whose data end
+    /// halfway is drawn from the same column to halfway across.
+    #[test]
+    fn panels_share_one_x_axis() {
+        let dir = tmp_dir("panels");
+        let x: Vec<f64> = (0..=100).map(|i| f64::from(i) * 0.1).collect();
+        let top = Chart {
+            series: vec![Series::line(
+                "",
+                x.clone(),
+                x.iter().map(|v| v.sin()).collect(),
+            )],
+            ..Chart::default()
+        };
+        let red = (230, 20, 20);
+        let bottom = Chart {
+            x_label: "time (s)".into(),
+            series: vec![Series {
+                colour: Some(red),
+                ..Series::line("", x[..=50].to_vec(), vec![1.0; 51])
+            }],
+            ..Chart::default()
+        };
+        let fig = Figure {
+            title: "two panels".into(),
+            panels: vec![top, bottom],
+            width: 900,
+            height: 900,
+            dpi: None,
+        };
+        let f = dir.join("fig.png");
+        figure(&f, &fig).unwrap();
+        let bytes = std::fs::read(&f).unwrap();
+        assert_eq!(png_size(&bytes), (900, 900));
+        let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
+            .read_info()
+            .unwrap();
+        let mut rgb = vec![0; dec.output_buffer_size()];
+        dec.next_frame(&mut rgb).unwrap();
+        let span = |c: [u8; 3]| {
+            let cols: Vec<usize> = rgb
+                .chunks(3)
+                .enumerate()
+                .filter(|(_, p)| *p == c)
+                .map(|(k, _)| k % 900)
+                .collect();
+            (*cols.iter().min().unwrap(), *cols.iter().max().unwrap())
+        };
+        let c = PALETTE[0];
+        let (l1, r1) = span([c.0, c.1, c.2]);
+        let (l2, r2) = span([red.0, red.1, red.2]);
+        assert!(
+            l1.abs_diff(l2) <= 2,
+            "panels start at columns {l1} and {l2}"
+        );
+        let half = (l1 + r1) / 2;
+        assert!(
+            r2.abs_diff(half) <= 3,
+            "x = 5 at column {r2}, expected {half}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

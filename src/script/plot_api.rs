@@ -4,7 +4,8 @@
 use super::opts::{nums, Opts};
 use super::{doc, Api, OrRhai, Rr};
 use crate::plot::{
-    line_chart, significant, Chart, Series, Style, DEFAULT_LINE_WIDTH, DEFAULT_SIZE,
+    figure, line_chart, significant, Chart, Figure, Series, Style, DEFAULT_LINE_WIDTH,
+    DEFAULT_SIZE, SIZE_RANGE,
 };
 use crate::{output, Error, Result};
 use rhai::{Array, Dynamic, Map};
@@ -23,7 +24,9 @@ const PLOT_KEYS: &[&str] = &[
     "log_x",
     "log_y",
     "line_width",
+    "panels",
 ];
+const PANEL_KEYS: &[&str] = &["title", "y_label", "series", "y_range", "log_y"];
 const SERIES_KEYS: &[&str] = &["name", "x", "y", "style", "colour"];
 
 /// Register `plot`, `save_text`, the unit helpers and `fmt`.
@@ -32,7 +35,7 @@ pub fn register(api: &mut Api) {
     api.reg(
         "plot",
         doc(
-            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style, colour }], width, height, dpi, x_range, y_range, log_x, log_y, line_width }) -> path",
+            "plot(#{ file, title, x_label, y_label, series: [#{ name, x, y, style, colour }], width, height, dpi, x_range, y_range, log_x, log_y, line_width, panels: [#{ title, y_label, series, y_range, log_y }] }) -> path",
             "Draw a chart into the output folder and return the path written.\n\
              `file` (required) is relative to the output folder (--out, default out/); its\n\
              extension chooses the format: .png or .svg (any other is an error).\n\
@@ -47,7 +50,12 @@ pub fn register(api: &mut Api) {
              (default 1200 x 800, 200 to 8000); `dpi` (10 to 2400) is recorded in the file so\n\
              that a report places it at width / dpi inches (every plot function takes these\n\
              three). A legend is drawn when there is more than one series or a series has a\n\
-             name. A line denser than the plot's pixel columns is drawn from each column's\n\
+             name, in the corner with the fewest points, or right of the plot when data fill\n\
+             every corner. `panels` instead of `series` stacks charts on one x axis (deck\n\
+             acceleration, stay tension and wheel forces over time): each panel has its own\n\
+             `series`, `title`, `y_label`, `y_range` and `log_y`; the x axis (`x_label`,\n\
+             `x_range`, `log_x`) and `line_width` are the figure's, and the default height\n\
+             grows with the panels. A line denser than the plot's pixel columns is drawn from each column's\n\
              first, lowest, highest and last point, which look the same. The file is written\n\
              whole (temporary file, then rename).",
             r#"let x = [];
@@ -55,13 +63,21 @@ let y = [];
 for i in 0..=20 { let s = i * 10.0; x.push(s); y.push(-0.002 * s * (200.0 - s) / 100.0); }
 plot(#{ file: "deck.png", title: "Deck deflection", x_label: "x (m)", y_label: "uz (m)",
         series: [#{ name: "uz", x: x, y: y },
-                 #{ name: "anchors", x: [0, 100, 200], y: [0, -0.2, 0], style: "points" }] });"#,
+                 #{ name: "anchors", x: [0, 100, 200], y: [0, -0.2, 0], style: "points" }] });
+let m = x.map(|s| 1e6 * s / 200.0);
+plot(#{ file: "deck.svg", title: "Deck", x_label: "x (m)",
+        panels: [#{ y_label: "uz (m)", series: [#{ x: x, y: y }] },
+                 #{ y_label: "M (N·m)", series: [#{ x: x, y: m }] }] });"#,
         ),
     )
     .register_into_engine(api.engine, move |m: Map| -> Rr<String> {
-        let (file, chart) = parse(&m).rhai()?;
+        let (file, drawing) = parse(&m).rhai()?;
         let path = output::resolve(&env.out_dir, &file).rhai()?;
-        line_chart(&path, &chart).rhai()?;
+        match drawing {
+            Drawing::Chart(chart) => line_chart(&path, &chart),
+            Drawing::Figure(fig) => figure(&path, &fig),
+        }
+        .rhai()?;
         Ok(path.display().to_string())
     });
 
@@ -173,52 +189,111 @@ fn fmt(x: f64, digits: usize) -> Result<String> {
     Ok(significant(x, digits))
 }
 
-/// The file name and the chart described by a `plot` option map.
-fn parse(m: &Map) -> Result<(String, Chart)> {
+/// What a `plot` option map draws: one chart, or panels stacked on one x axis.
+enum Drawing {
+    Chart(Chart),
+    Figure(Figure),
+}
+
+/// The file name and the drawing described by a `plot` option map.
+fn parse(m: &Map) -> Result<(String, Drawing)> {
     let o = Opts::new(m, "plot", PLOT_KEYS)?;
     let file = o.req_str("file")?;
     let text = |k: &str| o.str_opt(k).map(Option::unwrap_or_default);
-    let list = o.req("series")?;
-    let list = list.clone().try_cast::<Array>().ok_or_else(|| {
-        Error::input(format!(
-            "plot: 'series' must be an array of maps #{{ name, x, y }}, got {}",
-            list.type_name()
-        ))
-    })?;
-    let series = list
-        .iter()
-        .enumerate()
-        .map(|(i, s)| series_from(s, &format!("plot: series[{i}]")))
-        .collect::<Result<Vec<_>>>()?;
-    let pair = |k: &str| -> Result<Option<(f64, f64)>> {
-        match o.nums_opt(k)? {
-            None => Ok(None),
-            Some(v) if v.len() == 2 => Ok(Some((v[0], v[1]))),
-            Some(v) => Err(Error::input(format!(
-                "plot: '{k}' must be [low, high], got {} values",
-                v.len()
-            ))),
-        }
-    };
     let chart = Chart {
         title: text("title")?,
         x_label: text("x_label")?,
-        y_label: text("y_label")?,
-        series,
-        x_range: pair("x_range")?,
-        y_range: pair("y_range")?,
+        x_range: range_pair(&o, "plot", "x_range")?,
         log_x: o.bool_or("log_x", false)?,
-        log_y: o.bool_or("log_y", false)?,
         line_width: o.num_or("line_width", DEFAULT_LINE_WIDTH)?,
         ..Chart::default()
     };
-    Ok((file, image_size(&o, chart)?))
+    if !o.has("panels") {
+        let chart = Chart {
+            y_label: text("y_label")?,
+            series: series_list(o.req("series")?, "plot")?,
+            y_range: range_pair(&o, "plot", "y_range")?,
+            log_y: o.bool_or("log_y", false)?,
+            ..chart
+        };
+        return Ok((file, Drawing::Chart(image_size(&o, chart)?)));
+    }
+    if let Some(k) = ["series", "y_label", "y_range", "log_y"]
+        .into_iter()
+        .find(|&k| o.has(k))
+    {
+        return Err(Error::input(format!(
+            "plot: '{k}' belongs in each of 'panels' (charts stacked on one x axis), or give 'series' without 'panels'"
+        )));
+    }
+    let maps = o.maps_opt("panels", "#{ title, y_label, series, y_range, log_y }")?;
+    if maps.is_empty() {
+        return Err(Error::input("plot: 'panels' is empty".to_string()));
+    }
+    let n = maps.len();
+    let mut panels = Vec::with_capacity(n);
+    for (k, p) in maps.iter().enumerate() {
+        let ctx = format!("plot: panels[{k}]");
+        let po = Opts::new(p, &ctx, PANEL_KEYS)?;
+        panels.push(Chart {
+            title: po.str_opt("title")?.unwrap_or_default(),
+            y_label: po.str_opt("y_label")?.unwrap_or_default(),
+            series: series_list(po.req("series")?, &ctx)?,
+            y_range: range_pair(&po, &ctx, "y_range")?,
+            log_y: po.bool_or("log_y", false)?,
+            ..chart.clone()
+        });
+    }
+    // a panel about 300 pixels high, and room for the title and the x axis
+    let tall = (300 * n as u32 + 150).clamp(DEFAULT_SIZE.1, *SIZE_RANGE.end());
+    let sized = image_size_or(&o, Chart::default(), (DEFAULT_SIZE.0, tall))?;
+    Ok((
+        file,
+        Drawing::Figure(Figure {
+            title: chart.title,
+            panels,
+            width: sized.width,
+            height: sized.height,
+            dpi: sized.dpi,
+        }),
+    ))
+}
+
+/// `o[k]` as a (low, high) pair, if given; `ctx` names the map in errors.
+fn range_pair(o: &Opts, ctx: &str, k: &str) -> Result<Option<(f64, f64)>> {
+    match o.nums_opt(k)? {
+        None => Ok(None),
+        Some(v) if v.len() == 2 => Ok(Some((v[0], v[1]))),
+        Some(v) => Err(Error::input(format!(
+            "{ctx}: '{k}' must be [low, high], got {} values",
+            v.len()
+        ))),
+    }
+}
+
+/// The array of series maps `v`; `ctx` names it in errors.
+fn series_list(v: &Dynamic, ctx: &str) -> Result<Vec<Series>> {
+    let list = v.clone().try_cast::<Array>().ok_or_else(|| {
+        Error::input(format!(
+            "{ctx}: 'series' must be an array of maps #{{ name, x, y }}, got {}",
+            v.type_name()
+        ))
+    })?;
+    list.iter()
+        .enumerate()
+        .map(|(i, s)| series_from(s, &format!("{ctx}: series[{i}]")))
+        .collect()
 }
 
 /// `chart` with the image options `o` gives: `width` and `height` in pixels and `dpi`
 /// (each function's accepted keys list them; the chart's own check reports values out of
 /// range).
 pub(super) fn image_size(o: &Opts, chart: Chart) -> Result<Chart> {
+    image_size_or(o, chart, DEFAULT_SIZE)
+}
+
+/// As [`image_size`], with another default size.
+fn image_size_or(o: &Opts, chart: Chart, default: (u32, u32)) -> Result<Chart> {
     // An absurd value becomes u32::MAX, which the check reports with the accepted range.
     let int = |k: &str, d: u32| {
         o.int_or(k, d as usize)
@@ -230,8 +305,8 @@ pub(super) fn image_size(o: &Opts, chart: Chart) -> Result<Chart> {
         None
     };
     Ok(Chart {
-        width: int("width", DEFAULT_SIZE.0)?,
-        height: int("height", DEFAULT_SIZE.1)?,
+        width: int("width", default.0)?,
+        height: int("height", default.1)?,
         dpi,
         ..chart
     })
@@ -319,11 +394,11 @@ mod tests {
         let err = |src: &str| eval(src).1.unwrap_err();
         assert_eq!(
             err(r#"plot(#{ series: [] })"#),
-            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height, dpi, x_range, y_range, log_x, log_y, line_width"
+            "t:1:1: plot: missing key 'file'; accepted keys: file, title, x_label, y_label, series, width, height, dpi, x_range, y_range, log_x, log_y, line_width, panels"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", colour: 1, series: [] })"#),
-            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height, dpi, x_range, y_range, log_x, log_y, line_width"
+            "t:1:1: plot: unknown key 'colour'; accepted keys: file, title, x_label, y_label, series, width, height, dpi, x_range, y_range, log_x, log_y, line_width, panels"
         );
         assert_eq!(
             err(r#"plot(#{ file: "a.png", series: 3 })"#),
@@ -444,6 +519,54 @@ mod tests {
         assert_eq!(
             eval("fmt(1.5, 0)").1.unwrap_err(),
             "t:1:1: fmt: digits must be 1 to 17, got 0"
+        );
+    }
+
+    /// Requirement (issue 15 §3): panels stack charts on one x axis in one image, each
+    /// with its own series and labels; a misplaced or missing key names the panel.
+    #[test]
+    fn plot_panels() {
+        let (dir, r) = eval(
+            r#"plot(#{ file: "p.svg", title: "Passage", x_label: "time (s)",
+                       panels: [#{ title: "Deck", y_label: "acc", series: [#{ name: "midspan", x: [0, 1, 2], y: [0, 1, 0] }] },
+                                #{ y_label: "N", series: [#{ name: "C40", x: [0, 2], y: [4e6, 4.1e6] }] },
+                                #{ y_label: "Q/P", series: [#{ name: "wheel 1", x: [0, 1], y: [0.2, 0.3] }] }] })"#,
+        );
+        assert_eq!(
+            r.unwrap().into_string().unwrap(),
+            dir.join("p.svg").display().to_string()
+        );
+        let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
+        // three panels of about 300 px and room for the title and the axis
+        assert!(svg.starts_with("<svg width=\"1200\" height=\"1050\""));
+        for text in [
+            "Passage", "Deck", "midspan", "C40", "wheel 1", "time (s)", "Q/P",
+        ] {
+            assert!(svg.contains(text), "the SVG lacks {text}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+        let err = |src: &str| eval(src).1.unwrap_err();
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", series: [], panels: [] })"#),
+            "t:1:1: plot: 'series' belongs in each of 'panels' (charts stacked on one x axis), or give 'series' without 'panels'"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", panels: [#{ series: [#{ x: [0], y: [0] }] }, #{ y_label: "N" }] })"#),
+            "t:1:1: plot: panels[1]: missing key 'series'; accepted keys: title, y_label, series, y_range, log_y"
+        );
+        assert_eq!(
+            err(r#"plot(#{ file: "a.png", panels: [] })"#),
+            "t:1:1: plot: 'panels' is empty"
+        );
+        let (dir, r) = eval(
+            r#"plot(#{ file: "b.png", panels: [#{ series: [#{ x: [0], y: [0] }] }, #{ series: [#{ name: "T", x: [0, 1], y: [0] }] }] })"#,
+        );
+        assert_eq!(
+            r.unwrap_err(),
+            format!(
+                "t:1:1: plot {}: panel 1: series 'T' has 2 x values but 1 y values",
+                dir.join("b.png").display()
+            )
         );
     }
 
