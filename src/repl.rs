@@ -464,6 +464,8 @@ pub fn run() -> ExitCode {
         let _ = ed.load_history(h);
     }
     let mut history_warned = false;
+    // lines in a row that were not valid UTF-8
+    let mut undecodable = 0;
     if interactive {
         println!(
             "stayrail {} - files go to out/; help() lists the functions, help(\"name\") shows \
@@ -478,11 +480,24 @@ pub fn run() -> ExitCode {
             Ok(src) => src,
             Err(ReadlineError::Interrupted) => continue,
             Err(ReadlineError::Eof) => break,
+            // (the line's bytes are consumed, so reading on reads the next line)
+            Err(ReadlineError::Io(e)) if e.kind() == std::io::ErrorKind::InvalidData => {
+                undecodable += 1;
+                eprintln!("stayrail: a line of input is not valid UTF-8; it was skipped ({e})");
+                if undecodable >= MAX_UNDECODABLE {
+                    eprintln!(
+                        "stayrail: {MAX_UNDECODABLE} lines in a row were not valid UTF-8; is the input text?"
+                    );
+                    return ExitCode::FAILURE;
+                }
+                continue;
+            }
             Err(e) => {
                 eprintln!("stayrail: {e}");
                 return ExitCode::FAILURE;
             }
         };
+        undecodable = 0;
         if src.trim().is_empty() {
             continue;
         }
@@ -514,6 +529,10 @@ pub fn run() -> ExitCode {
     }
     ExitCode::SUCCESS
 }
+
+/// Lines in a row that are not valid UTF-8 after which the REPL gives up: the input is not
+/// text (a binary file piped in), or the terminal sends another encoding.
+const MAX_UNDECODABLE: usize = 20;
 
 #[cfg(test)]
 mod tests {

@@ -757,3 +757,33 @@ fn a_run_stopped_part_way_resumes_to_the_uninterrupted_runs_results() {
     assert!(out.stdout.is_empty());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Requirement (issue 15 §5): a line of input that is not valid UTF-8 is reported and
+/// skipped; the REPL reads on.
+#[test]
+fn the_repl_skips_a_line_that_is_not_utf8() {
+    let dir = scratch("utf8");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+        .current_dir(&dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"print(1 + 1);\nprint(\"\xff\xfe\");\nprint(40 + 2);\n")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stdout), "2\n42\n");
+    assert!(
+        text(&out.stderr)
+            .starts_with("stayrail: a line of input is not valid UTF-8; it was skipped"),
+        "{}",
+        text(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
