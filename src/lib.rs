@@ -13,6 +13,7 @@ pub mod interrupt;
 pub mod model;
 pub mod output;
 pub mod plot;
+pub mod progress;
 pub mod results;
 pub mod script;
 pub mod solve;

@@ -787,3 +787,48 @@ fn the_repl_skips_a_line_that_is_not_utf8() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Requirement (issue 15 §5): the shape-finding and the modal solver show how far they are,
+/// as a transient does: a line at the interval `STAYRAIL_PROGRESS_SECONDS` asks for.
+#[test]
+fn shape_and_modes_log_their_progress() {
+    let dir = scratch("stages");
+    std::fs::write(
+        dir.join("s.rhai"),
+        r#"import "bridges" as bridges;
+let b = bridges::cable_stayed(#{});
+let m = b.model;
+m.shape(#{ nodes: b.anchors, cables: b.stays, tol: 1e-4 });
+let md = m.modes(#{ count: 30, method: "lanczos" });
+print(md.count());
+"#,
+    )
+    .unwrap();
+    let out = stayrail_env(
+        &dir,
+        &["run", "s.rhai"],
+        "",
+        &[("STAYRAIL_PROGRESS_SECONDS", "0")],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(
+        err.lines().any(|l| l.starts_with("shape: iteration 1: ")),
+        "{err}"
+    );
+    assert!(
+        err.lines()
+            .any(|l| l.starts_with("modes: 0 of 30 found, complete up to ")),
+        "{err}"
+    );
+    assert!(!err.contains('\r'), "{err}");
+    assert_eq!(text(&out.stdout), "30\n");
+    // without the variable a short run prints none of them
+    let out = stayrail(&dir, &["run", "s.rhai"], "");
+    assert!(
+        !text(&out.stderr).contains("shape: iteration"),
+        "{}",
+        text(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

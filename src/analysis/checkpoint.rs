@@ -184,7 +184,7 @@ impl Checkpointer {
         fingerprint: impl FnOnce() -> u64,
         steps: usize,
     ) -> Self {
-        let s = settings().filter(|_| !crate::results::in_sweep());
+        let s = settings().filter(|_| !crate::progress::in_sweep());
         let (ordinal, fingerprint) = if s.is_some() {
             (STARTED.fetch_add(1, Ordering::SeqCst) + 1, fingerprint())
         } else {

@@ -53,7 +53,8 @@
 use super::checkpoint::{self, Checkpointer};
 use crate::contact::{ContactModel, RailState};
 use crate::model::Model;
-use crate::results::{History, Progress, RecordSpec, Recorder, RunStats, Stop};
+use crate::progress::Progress;
+use crate::results::{History, RecordSpec, Recorder, RunStats, Stop};
 use crate::solve::assembly::{Assembler, NodeVec};
 use crate::solve::beamline::{BeamLine, PointMap};
 use crate::solve::iqn::Iqn;

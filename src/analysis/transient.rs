@@ -3,7 +3,8 @@
 
 use super::checkpoint::{self, Checkpointer};
 use crate::model::Model;
-use crate::results::{check_record_size, History, Progress, RecordSpec, Recorder, Stop};
+use crate::progress::Progress;
+use crate::results::{check_record_size, History, RecordSpec, Recorder, Stop};
 use crate::solve::newmark::{Newmark, TransientOptions};
 use crate::solve::State;
 use crate::Result;

@@ -194,7 +194,7 @@ where
                     return None;
                 }
                 let t0 = Instant::now();
-                let r = crate::results::quietly(|| case(k));
+                let r = crate::progress::quietly(|| case(k));
                 if r.is_err() {
                     failed.store(true, Ordering::Relaxed);
                 }

@@ -176,6 +176,7 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
     let mut mu = 1e-4f64;
     let mut best: Option<Best> = None;
     let mut worst = String::new();
+    let mut progress = crate::progress::Progress::stages();
     for it in 1..=opts.max_iter {
         let mut state = State::undeformed(model);
         // The solver borrows the model only until the tensions are corrected below.
@@ -227,6 +228,7 @@ pub fn find_shape(model: &mut Model, opts: &ShapeOptions) -> Result<(ShapeReport
             ShapeTarget::Tension { .. } => format!("{:.3e} tolerances", r[iw].abs()),
         };
         worst = format!("{} misses by {miss}", opts.targets[iw].describe());
+        progress.note(|| format!("shape: iteration {it}: {worst}"));
         if r.amax() <= 1.0 {
             let tensions = opts.stays.iter().map(|&s| model.stays[s].tension).collect();
             return Ok((

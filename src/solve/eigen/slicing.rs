@@ -215,8 +215,18 @@ pub fn slice(
     let mut density: Option<(usize, f64)> = None;
     let cap_for = |m: usize| (4 * m + 4 * b).max(24 * b).min(n / b * b);
     let mut lanczos = Lanczos::new(n, b, cap_for(opts.window.min(opts.count)), 0x5eed);
+    let mut progress = crate::progress::Progress::stages();
     while out.lambda.len() < opts.count && lo < hi_bound {
         crate::interrupt::check()?;
+        progress.note(|| {
+            format!(
+                "modes: {} of {} found, complete up to {:.4} Hz; window {}",
+                out.lambda.len(),
+                opts.count,
+                hz(lo),
+                report.windows + 1
+            )
+        });
         let want = (opts.count - out.lambda.len()).min(opts.window);
         let sigma = match density {
             None => lo,
