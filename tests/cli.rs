@@ -20,6 +20,11 @@ fn stayrail(dir: &Path, args: &[&str], stdin: &str) -> Output {
 
 /// As [`stayrail`], with the environment variables `env` set.
 fn stayrail_env(dir: &Path, args: &[&str], stdin: &str, env: &[(&str, &str)]) -> Output {
+    stayrail_bytes(dir, args, stdin.as_bytes(), env)
+}
+
+/// As [`stayrail_env`], with any bytes piped in.
+fn stayrail_bytes(dir: &Path, args: &[&str], stdin: &[u8], env: &[(&str, &str)]) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
         .args(args)
         .envs(env.iter().copied())
@@ -29,12 +34,7 @@ fn stayrail_env(dir: &Path, args: &[&str], stdin: &str, env: &[(&str, &str)]) ->
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
     child.wait_with_output().unwrap()
 }
 
@@ -763,20 +763,8 @@ fn a_run_stopped_part_way_resumes_to_the_uninterrupted_runs_results() {
 #[test]
 fn the_repl_skips_a_line_that_is_not_utf8() {
     let dir = scratch("utf8");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
-        .current_dir(&dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"print(1 + 1);\nprint(\"\xff\xfe\");\nprint(40 + 2);\n")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let input = b"print(1 + 1);\nprint(\"\xff\xfe\");\nprint(40 + 2);\n";
+    let out = stayrail_bytes(&dir, &[], input, &[]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     assert_eq!(text(&out.stdout), "2\n42\n");
     assert!(

@@ -1055,17 +1055,23 @@ mod tests {
 
     /// Count the pixels of each distinct colour in a decoded RGB8 PNG.
     fn colours(bytes: &[u8]) -> std::collections::HashMap<[u8; 3], usize> {
+        let mut n = std::collections::HashMap::new();
+        for p in rgb_of(bytes).chunks(3) {
+            *n.entry([p[0], p[1], p[2]]).or_insert(0) += 1;
+        }
+        n
+    }
+
+    /// The RGB8 pixels of a PNG file's bytes, row by row.
+    fn rgb_of(bytes: &[u8]) -> Vec<u8> {
         let mut dec = png::Decoder::new(std::io::Cursor::new(bytes))
             .read_info()
             .unwrap();
         let mut buf = vec![0; dec.output_buffer_size()];
         let info = dec.next_frame(&mut buf).unwrap();
         assert_eq!(info.color_type, png::ColorType::Rgb);
-        let mut n = std::collections::HashMap::new();
-        for p in buf[..info.buffer_size()].chunks(3) {
-            *n.entry([p[0], p[1], p[2]]).or_insert(0) += 1;
-        }
-        n
+        buf.truncate(info.buffer_size());
+        buf
     }
 
     fn sample() -> Chart {
@@ -1441,11 +1447,7 @@ mod tests {
         let f = dir.join("dense.png");
         line_chart(&f, &chart).unwrap();
         let bytes = std::fs::read(&f).unwrap();
-        let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
-            .read_info()
-            .unwrap();
-        let mut rgb = vec![0; dec.output_buffer_size()];
-        dec.next_frame(&mut rgb).unwrap();
+        let rgb = rgb_of(&bytes);
         let c = PALETTE[0];
         let drawn = |col: usize, row: usize| {
             let k = 3 * (row * w as usize + col);
@@ -1522,11 +1524,7 @@ mod tests {
         let pixels = |c: &Chart| {
             line_chart(&f, c).unwrap();
             let bytes = std::fs::read(&f).unwrap();
-            let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
-                .read_info()
-                .unwrap();
-            let mut rgb = vec![0; dec.output_buffer_size()];
-            dec.next_frame(&mut rgb).unwrap();
+            let rgb = rgb_of(&bytes);
             rgb.chunks(3)
                 .enumerate()
                 .filter(|(_, p)| *p == [red.0, red.1, red.2])
@@ -1631,11 +1629,7 @@ mod tests {
         let f = dir.join("band.png");
         line_chart(&f, &chart).unwrap();
         let bytes = std::fs::read(&f).unwrap();
-        let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
-            .read_info()
-            .unwrap();
-        let mut rgb = vec![0; dec.output_buffer_size()];
-        dec.next_frame(&mut rgb).unwrap();
+        let rgb = rgb_of(&bytes);
         let columns = |c: [u8; 3]| {
             rgb.chunks(3)
                 .enumerate()
@@ -1699,11 +1693,7 @@ mod tests {
         figure(&f, &fig).unwrap();
         let bytes = std::fs::read(&f).unwrap();
         assert_eq!(png_size(&bytes), (900, 900));
-        let mut dec = png::Decoder::new(std::io::Cursor::new(&bytes))
-            .read_info()
-            .unwrap();
-        let mut rgb = vec![0; dec.output_buffer_size()];
-        dec.next_frame(&mut rgb).unwrap();
+        let rgb = rgb_of(&bytes);
         let span = |c: [u8; 3]| {
             let cols: Vec<usize> = rgb
                 .chunks(3)
