@@ -420,12 +420,16 @@ fn on_ctrl_c() {
         std::process::exit(130);
     }
     interrupt::request();
-    eprintln!("\nstopping at the next check (Ctrl-C again quits)");
+    eprintln!(
+        "\nstopping at the next check; a transient or passage keeps what it computed (Ctrl-C again quits)"
+    );
 }
 
 /// Run the REPL until the user leaves it (Ctrl-D). Files are written under `out/`.
 pub fn run() -> ExitCode {
     let mut session = Session::new(ScriptEnv::new("out", Some(PathBuf::from("."))));
+    // Ctrl-C in a transient or passage keeps what it computed
+    interrupt::keep_partial_results(true);
     // A session holds out/ as a script run does; a second session there is warned
     // rather than refused, since it may only be used to look at results.
     let _lock = match stayrail::output::lock_folder(Path::new("out")) {

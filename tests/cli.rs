@@ -820,3 +820,55 @@ print(md.count());
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Requirement (issue 15 §5): Ctrl-C in the REPL stops a running transient, which returns
+/// its history up to there, marked stopped, and the input goes on.
+#[test]
+fn ctrl_c_in_the_repl_keeps_a_transients_partial_history() {
+    use std::io::{BufRead, BufReader};
+    let dir = scratch("partial");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+        .current_dir(&dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let input = r#"let m = model(); let a = m.node(0, 0, 0); let b = m.node(0, 0, 1);
+m.fix(a, "all"); m.mass(b, 1000.0); m.spring(a, b, #{ kx: 4e5, ky: 4e5, kz: 4e5 }); m.fix(b, "x y");
+print("started");
+let h = m.transient(#{ dt: 1e-4, duration: 5000.0 });
+let s = h.stopped();
+print(s.reason);
+print(s.step > 0 && s.step < s.steps);
+print(h.time().len() == s.step + 1);
+"#;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    let mut line = String::new();
+    stdout.read_line(&mut line).unwrap();
+    assert_eq!(line, "started\n");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stdout, &mut rest).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert_eq!(
+        rest,
+        "transient: stopped by Ctrl-C\ntrue\ntrue\n",
+        "{}",
+        text(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

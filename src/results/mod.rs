@@ -455,8 +455,9 @@ pub struct Stop {
 
 impl Stop {
     /// What a step's `result` means for a run of `steps` steps named `ctx`, now at `ts`:
-    /// nothing when it converged, a stop at the last converged state when it did not,
-    /// and any other failure (bad input, an interrupt) passed on.
+    /// nothing when it converged, a stop at the last converged state when it did not or
+    /// when Ctrl-C stopped it in the REPL ([`crate::interrupt::keep_partial_results`]),
+    /// and any other failure (bad input, an interrupt elsewhere) passed on.
     pub fn after(
         result: Result<()>,
         ctx: &str,
@@ -471,6 +472,14 @@ impl Stop {
                 steps,
                 reason: format!("{ctx}: {why}"),
             })),
+            Err(Error::Interrupted) if crate::interrupt::take_for_partial_results() => {
+                Ok(Some(Stop {
+                    time: ts.time,
+                    step: ts.step,
+                    steps,
+                    reason: format!("{ctx}: stopped by Ctrl-C"),
+                }))
+            }
             Err(e) => Err(e),
         }
     }

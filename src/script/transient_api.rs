@@ -510,7 +510,7 @@ pub fn register(api: &mut Api) {
         "stopped",
         doc(
             "h.stopped(), p.stopped() -> () or #{ time, step, steps, reason, message }",
-            "Where and why a transient run or a passage stopped before its end: a step that did not converge, even in sub-steps, ends the run and keeps every converged record (a warning on stderr says so). () for a run that went the whole way; otherwise the time of the last converged state (s), the steps done and asked for, the failure, and a sentence for a report.",
+            "Where and why a transient run or a passage stopped before its end: a step that did not converge, even in sub-steps, ends the run and keeps every converged record (a warning on stderr says so); in the REPL, Ctrl-C does the same (reason \"transient: stopped by Ctrl-C\" or \"passage: ...\"). () for a run that went the whole way; otherwise the time of the last converged state (s), the steps done and asked for, the failure, and a sentence for a report.",
             example!("let s = h.stopped();
 if s != () { print(s.message); }"),
         ),
