@@ -6,13 +6,19 @@
 //! lines) or as points (one value per cable, per mode); [`line_chart`] draws it into a file
 //! and [`figure`] stacks several as panels on one x axis.
 
+mod lines;
+mod ticks;
+
 use crate::{output, Error, Result};
+use lines::{clip_line, clip_segment, decimate};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::register_font;
 use std::borrow::Cow;
 use std::path::Path;
 use std::sync::OnceLock;
+pub(crate) use ticks::significant;
+use ticks::{log_tick_label, tick_label};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -454,164 +460,6 @@ fn log_axes(chart: &Chart) -> std::result::Result<Chart, String> {
     Ok(c)
 }
 
-/// Tick label on a logarithmic axis at log10 value `v`: decades as 0.01, 1, 100 or 1e-5,
-/// 1e6, values between them with two significant digits.
-fn log_tick_label(v: f64) -> String {
-    let x = 10f64.powf(v);
-    if (v - v.round()).abs() < 1e-9 {
-        let d = v.round() as i32;
-        if (-3..5).contains(&d) {
-            let decimals = (-d).max(0) as usize;
-            format!("{:.decimals$}", 10f64.powi(d))
-        } else {
-            format!("1e{d}")
-        }
-    } else {
-        significant(x, 2)
-    }
-}
-
-/// `x` with `digits` (1 to 17) significant digits: plain decimals for
-/// 0.001 <= |x| < 10^digits, scientific notation otherwise (the mantissa keeps its
-/// digits: 4.50e6 to 3); 0 is "0".
-pub(crate) fn significant(x: f64, digits: usize) -> String {
-    let digits = digits.clamp(1, 17);
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    // the exponent after rounding to `digits` (9.996 to 3 digits is 10.0)
-    let sci = format!("{x:.*e}", digits - 1);
-    let exp: i32 = sci
-        .rsplit_once('e')
-        .and_then(|(_, e)| e.parse().ok())
-        .unwrap_or(0);
-    if (-3..digits as i32).contains(&exp) {
-        let decimals = (digits as i32 - 1 - exp).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        sci
-    }
-}
-
-/// The part of the segment `a`–`b` inside the rectangle `xr` × `yr`, if any
-/// (Liang–Barsky: the segment's parameter range narrowed by each of the four borders).
-fn clip_segment(
-    a: (f64, f64),
-    b: (f64, f64),
-    xr: &std::ops::Range<f64>,
-    yr: &std::ops::Range<f64>,
-) -> Option<((f64, f64), (f64, f64))> {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    let borders = [
-        (-dx, a.0 - xr.start),
-        (dx, xr.end - a.0),
-        (-dy, a.1 - yr.start),
-        (dy, yr.end - a.1),
-    ];
-    for (p, q) in borders {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                t0 = t0.max(r);
-            } else {
-                t1 = t1.min(r);
-            }
-            if t0 > t1 {
-                return None;
-            }
-        }
-    }
-    let at = |t: f64| {
-        if t == 0.0 {
-            a
-        } else if t == 1.0 {
-            b
-        } else {
-            (a.0 + t * dx, a.1 + t * dy)
-        }
-    };
-    Some((at(t0), at(t1)))
-}
-
-/// The runs of the polyline `p` inside `xr` × `yr`: a segment that crosses a border is cut
-/// there, and a run ends where the line leaves the rectangle.
-fn clip_line(
-    p: &[(f64, f64)],
-    xr: &std::ops::Range<f64>,
-    yr: &std::ops::Range<f64>,
-) -> Vec<Vec<(f64, f64)>> {
-    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
-    if let [only] = p {
-        if clip_segment(*only, *only, xr, yr).is_some() {
-            runs.push(vec![*only]);
-        }
-        return runs;
-    }
-    let mut open = false;
-    for w in p.windows(2) {
-        match clip_segment(w[0], w[1], xr, yr) {
-            None => open = false,
-            Some((a, b)) => {
-                match runs.last_mut() {
-                    Some(run) if open => run.push(b),
-                    _ => runs.push(vec![a, b]),
-                }
-                // a segment cut short has left the rectangle
-                open = b == w[1];
-            }
-        }
-    }
-    runs
-}
-
-/// The points of a line that a plot `columns` pixels wide shows. With more than four points
-/// a column, each column keeps its first, lowest, highest and last point, in their order
-/// (the M4 reduction of Jugel, Jerzak, Hackenbroich & Markl, 2014), so the line drawn covers
-/// the pixels the full one would, and a dense history (a full crossing at 1 ms) is drawn
-/// as its solid band instead of a thicket of crossing segments. Lines whose `x` is not
-/// non-decreasing (a deflected shape drawn back) are kept whole.
-fn decimate(x: &[f64], y: &[f64], xr: &std::ops::Range<f64>, columns: u32) -> Vec<(f64, f64)> {
-    let columns = columns.max(1) as usize;
-    let sorted = x.windows(2).all(|w| w[0] <= w[1]);
-    if x.len() <= 4 * columns || !sorted {
-        return x.iter().copied().zip(y.iter().copied()).collect();
-    }
-    let scale = columns as f64 / (xr.end - xr.start);
-    let column = |v: f64| ((v - xr.start) * scale).floor() as i64;
-    let mut out = Vec::with_capacity(4 * columns + 4);
-    let mut first = 0;
-    while first < x.len() {
-        let c = column(x[first]);
-        let (mut last, mut lo, mut hi) = (first, first, first);
-        while last + 1 < x.len() && column(x[last + 1]) == c {
-            last += 1;
-            if y[last] < y[lo] {
-                lo = last;
-            }
-            if y[last] > y[hi] {
-                hi = last;
-            }
-        }
-        let mut keep = [first, lo, hi, last];
-        keep.sort_unstable();
-        for (n, &k) in keep.iter().enumerate() {
-            if n == 0 || k != keep[n - 1] {
-                out.push((x[k], y[k]));
-            }
-        }
-        first = last + 1;
-    }
-    out
-}
-
 /// Widen the narrower range so that one unit spans as many pixels on both axes (the plot
 /// area is the image less the margins and label areas `draw` reserves, and less
 /// `legend` pixels on the right for a legend outside).
@@ -730,31 +578,6 @@ fn padded_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     };
     // Values near f64::MAX would overflow to infinity when padded: keep them finite.
     (lo - pad).max(f64::MIN)..(hi + pad).min(f64::MAX)
-}
-
-/// Tick label: plain decimals for moderate magnitudes, scientific notation otherwise, with
-/// as many digits as ticks about `step` apart need to differ.
-fn tick_label(v: f64, step: f64) -> String {
-    let mag = v.abs().max(step.abs());
-    // A tick that should be zero may carry rounding noise (1e-17): print it as 0.
-    if v.abs() <= 1e-9 * step.abs() {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&mag) {
-        // Enough mantissa digits to tell ticks `step` apart (at least 3), then trailing
-        // zeros dropped: 5.000e6 -> 5e6, 2.500e-4 -> 2.5e-4.
-        let digits = (v.abs().log10().floor() - step.abs().log10().floor() + 1.0).clamp(3.0, 8.0);
-        let digits = digits as usize;
-        let s = format!("{v:.digits$e}");
-        match s.split_once('e') {
-            Some((m, e)) if m.contains('.') => {
-                format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
-            }
-            _ => s,
-        }
-    } else {
-        let decimals = (-step.abs().log10().floor()).clamp(0.0, 6.0) as usize;
-        format!("{v:.decimals$}")
-    }
 }
 
 /// How a line's segments are drawn.
@@ -1226,19 +1049,6 @@ mod tests {
         ));
     }
 
-    #[test]
-    fn tick_labels_are_short() {
-        assert_eq!(tick_label(0.0, 0.1), "0");
-        assert_eq!(tick_label(0.25, 0.05), "0.25");
-        assert_eq!(tick_label(120.0, 20.0), "120");
-        assert_eq!(tick_label(5.0e6, 1.0e6), "5e6");
-        assert_eq!(tick_label(2.5e-4, 1e-4), "2.5e-4");
-        assert_eq!(tick_label(-4.8e6, 2e5), "-4.8e6");
-        // A large offset with a fine spacing keeps the digits that differ.
-        assert_eq!(tick_label(123_456.5, 0.02), "1.234565e5");
-        assert_eq!(tick_label(123_456.6, 0.02), "1.234566e5");
-    }
-
     /// Requirement: segment series draw pairs of points (a structure), an odd count is an
     /// error naming the series, and equal aspect keeps a square square.
     #[test]
@@ -1387,45 +1197,6 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
-    /// Requirement (§3): a line denser than the plot's columns keeps, in every column, the
-    /// same first, lowest, highest and last point as the full line, in order, and no more
-    /// than four points a column; short lines and lines drawn back are kept whole.
-    #[test]
-    fn dense_lines_keep_what_each_column_shows() {
-        let n = 100_000;
-        let x: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
-        let mut y: Vec<f64> = x
-            .iter()
-            .map(|t| (1.0 + t) * (2.0 * std::f64::consts::PI * 7.3 * t).sin())
-            .collect();
-        y[54_321] = 500.0;
-        let xr = padded_range(x.iter().copied());
-        let columns = 1000;
-        let kept = decimate(&x, &y, &xr, columns);
-        assert!(kept.len() <= 4 * columns as usize, "{} points", kept.len());
-        assert_eq!(kept[0], (x[0], y[0]));
-        assert_eq!(kept[kept.len() - 1], (x[n - 1], y[n - 1]));
-        assert!(kept.contains(&(x[54_321], 500.0)));
-        assert!(kept.windows(2).all(|w| w[0].0 <= w[1].0));
-        // each column's extremes and ends, from the full line and from the kept points
-        let column = |v: f64| ((v - xr.start) / (xr.end - xr.start) * f64::from(columns)) as usize;
-        let summary = |pts: &mut dyn Iterator<Item = (f64, f64)>| {
-            let mut s = std::collections::BTreeMap::new();
-            for (a, b) in pts {
-                let e = s.entry(column(a)).or_insert((b, b, b, b));
-                *e = (e.0, e.1.min(b), e.2.max(b), b);
-            }
-            s
-        };
-        assert_eq!(
-            summary(&mut x.iter().copied().zip(y.iter().copied())),
-            summary(&mut kept.iter().copied())
-        );
-        assert_eq!(decimate(&x[..10], &y[..10], &xr, columns).len(), 10);
-        let back: Vec<f64> = x.iter().rev().copied().collect();
-        assert_eq!(decimate(&back, &y, &xr, columns).len(), n);
-    }
-
     /// Requirement (§3): a dense history (a minute at 1 ms) is drawn in a PNG as its band:
     /// nothing outside the plot area, and each pixel column filled between its lowest and
     /// highest drawn pixel.
@@ -1473,32 +1244,6 @@ mod tests {
         }
         assert_eq!(gappy, 0, "{gappy} pixel columns with gaps in the band");
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    /// Requirement (§3): a segment is cut where it crosses the plot's border (the cut point
-    /// on the segment's line), kept whole inside, dropped outside; a polyline that leaves
-    /// and re-enters is two runs.
-    #[test]
-    fn lines_are_cut_at_the_axes() {
-        let (xr, yr) = (0.0..10.0, 0.0..1.0);
-        assert_eq!(
-            clip_segment((1.0, 0.5), (2.0, 0.25), &xr, &yr),
-            Some(((1.0, 0.5), (2.0, 0.25)))
-        );
-        // from (5, 0.5) to (15, 1.5) leaves at x = 10 (y = 1.0 there as well)
-        let (a, b) = clip_segment((5.0, 0.5), (15.0, 1.5), &xr, &yr).unwrap();
-        assert_eq!(a, (5.0, 0.5));
-        assert!((b.0 - 10.0).abs() < 1e-12 && (b.1 - 1.0).abs() < 1e-12);
-        // from (-2, 0.2) to (2, 0.6) enters at x = 0, y = 0.4
-        let (a, _) = clip_segment((-2.0, 0.2), (2.0, 0.6), &xr, &yr).unwrap();
-        assert!(a.0.abs() < 1e-12 && (a.1 - 0.4).abs() < 1e-12);
-        assert_eq!(clip_segment((11.0, 0.5), (12.0, 0.5), &xr, &yr), None);
-        let zigzag = [(1.0, 0.5), (3.0, 2.0), (5.0, 0.5), (6.0, 0.5)];
-        let runs = clip_line(&zigzag, &xr, &yr);
-        assert_eq!(runs.len(), 2, "{runs:?}");
-        assert_eq!(runs[0][0], (1.0, 0.5));
-        assert_eq!(runs[1][runs[1].len() - 1], (6.0, 0.5));
-        assert_eq!(runs[1].len(), 3);
     }
 
     /// Requirement (§3): axis ranges, a logarithmic axis, line width and a series' own
@@ -1595,18 +1340,6 @@ mod tests {
             )
         );
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn log_ticks_read_as_numbers() {
-        assert_eq!(log_tick_label(0.0), "1");
-        assert_eq!(log_tick_label(2.0), "100");
-        assert_eq!(log_tick_label(-2.0), "0.01");
-        assert_eq!(log_tick_label(-5.0), "1e-5");
-        assert_eq!(log_tick_label(6.0), "1e6");
-        assert_eq!(log_tick_label(0.5), "3.2");
-        assert_eq!(significant(4_520_300.0, 3), "4.52e6");
-        assert_eq!(significant(9.996, 3), "10.0");
     }
 
     /// Requirement (§3): when data fill every corner of the plot (a dense band), the legend
