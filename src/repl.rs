@@ -44,6 +44,9 @@ pub struct Session {
     fn_text: HashMap<String, String>,
     /// Registered function names (documented ones and the standard library), sorted.
     registered: Vec<String>,
+    /// The methods of each script type (`Model`, `History`, `map`, ...), by the type of
+    /// their first argument, sorted.
+    methods: HashMap<String, Vec<String>>,
     /// Where scripts write and import from (to find a module's file for an error).
     env: ScriptEnv,
 }
@@ -66,12 +69,15 @@ impl Session {
         );
         registered.sort();
         registered.dedup();
+        // (with Rhai's standard library: a map's, an array's and a string's methods)
+        let methods = methods_by_type(&engine.gen_fn_signatures(true));
         Session {
             engine,
             scope: Scope::new(),
             lib: AST::empty(),
             fn_text: HashMap::new(),
             registered,
+            methods,
             env,
         }
     }
@@ -214,6 +220,43 @@ impl Session {
     }
 }
 
+impl Session {
+    /// The methods that can follow `var.` for each variable of the scope, by the type of
+    /// its value.
+    pub fn methods_of_variables(&self) -> HashMap<String, Vec<String>> {
+        self.scope
+            .iter()
+            .filter_map(|(name, _, value)| {
+                let ty = self.engine.map_type_name(value.type_name());
+                let m = self.methods.get(ty)?;
+                Some((name.to_string(), m.clone()))
+            })
+            .collect()
+    }
+}
+
+/// The method names of each type from function signatures `name(_: &mut T, ...) -> R`:
+/// a function is a method of the type of its first argument.
+fn methods_by_type(signatures: &[String]) -> HashMap<String, Vec<String>> {
+    let mut by: HashMap<String, Vec<String>> = HashMap::new();
+    for sig in signatures {
+        let Some((name, rest)) = sig.split_once('(') else {
+            continue;
+        };
+        let first = rest.split([',', ')']).next().unwrap_or("");
+        let ty = first.split_once(':').map_or("", |(_, t)| t.trim());
+        let ty = ty.strip_prefix("&mut ").unwrap_or(ty).trim();
+        if is_identifier(name) && !ty.is_empty() {
+            by.entry(ty.to_string()).or_default().push(name.to_string());
+        }
+    }
+    for v in by.values_mut() {
+        v.sort();
+        v.dedup();
+    }
+    by
+}
+
 /// The `import "path" as name` statements that begin a line of `src`, as (path, name).
 fn imports(src: &str) -> Vec<(String, String)> {
     src.lines()
@@ -337,17 +380,26 @@ pub fn is_incomplete(src: &str) -> bool {
 }
 
 /// Tab completion: the start of the word before `pos` in `line` and the `names` it can
-/// become. After a `.` only function names are offered (methods), not keywords. An empty
-/// word offers nothing, so that Tab on a blank line does not list everything.
-pub fn complete_word(names: &[String], line: &str, pos: usize) -> (usize, Vec<String>) {
+/// become. After `var.` the methods of `var`'s type are offered (`methods`: by variable),
+/// all of them for an empty word; after another `.` only function names, not keywords.
+/// An empty word elsewhere offers nothing, so that Tab on a blank line does not list
+/// everything.
+pub fn complete_word(
+    names: &[String],
+    methods: &HashMap<String, Vec<String>>,
+    line: &str,
+    pos: usize,
+) -> (usize, Vec<String>) {
     let before = &line[..pos];
-    let start = before
-        .char_indices()
-        .rev()
-        .take_while(|(_, c)| c.is_alphanumeric() || *c == '_')
-        .last()
-        .map_or(pos, |(i, _)| i);
+    let start = word_start(before);
     let word = &before[start..];
+    if let Some(receiver) = before[..start].strip_suffix('.') {
+        let var = &receiver[word_start(receiver)..];
+        if let Some(m) = methods.get(var) {
+            let hits = m.iter().filter(|n| n.starts_with(word)).cloned().collect();
+            return (start, hits);
+        }
+    }
     if word.is_empty() {
         return (pos, Vec::new());
     }
@@ -361,9 +413,20 @@ pub fn complete_word(names: &[String], line: &str, pos: usize) -> (usize, Vec<St
     (start, hits)
 }
 
-/// The rustyline helper: completion from the session's names, multi-line validation.
+/// Where the identifier that ends `text` begins.
+fn word_start(text: &str) -> usize {
+    text.char_indices()
+        .rev()
+        .take_while(|(_, c)| c.is_alphanumeric() || *c == '_')
+        .last()
+        .map_or(text.len(), |(i, _)| i)
+}
+
+/// The rustyline helper: completion from the session's names and its variables' methods,
+/// multi-line validation.
 struct Helper {
     names: Vec<String>,
+    methods: HashMap<String, Vec<String>>,
 }
 
 impl Completer for Helper {
@@ -375,7 +438,7 @@ impl Completer for Helper {
         pos: usize,
         _ctx: &Context<'_>,
     ) -> rustyline::Result<(usize, Vec<String>)> {
-        Ok(complete_word(&self.names, line, pos))
+        Ok(complete_word(&self.names, &self.methods, line, pos))
     }
 }
 
@@ -459,6 +522,7 @@ pub fn run() -> ExitCode {
     };
     ed.set_helper(Some(Helper {
         names: session.names(),
+        methods: session.methods_of_variables(),
     }));
     // Piped input (a script fed to the REPL) does not go into the user's history.
     let interactive = std::io::stdin().is_terminal();
@@ -529,6 +593,7 @@ pub fn run() -> ExitCode {
         interrupt::clear();
         if let Some(h) = ed.helper_mut() {
             h.names = session.names();
+            h.methods = session.methods_of_variables();
         }
     }
     ExitCode::SUCCESS
@@ -574,6 +639,31 @@ mod tests {
         assert_eq!(s.describe(src, &err), "interrupted by the user");
         interrupt::clear();
         assert!(s.eval("i > 0").unwrap().as_bool().unwrap());
+    }
+
+    /// Requirement (issue 15 §5): after `var.` Tab offers the methods of the variable's
+    /// type, all of them for an empty word, and only those.
+    #[test]
+    fn completion_knows_the_type_of_a_variable() {
+        let _serial = shared();
+        let mut s = session();
+        assert!(ok(&mut s, "let m = model(); let o = #{ a: 1 }; let x = 2.5;").is_unit());
+        let names = s.names();
+        let methods = s.methods_of_variables();
+        let complete = |line: &str| complete_word(&names, &methods, line, line.len());
+        assert_eq!(
+            complete("let h = m.trans"),
+            (10, vec!["transient".to_string()])
+        );
+        let all = complete("m.").1;
+        for m in ["node", "beam", "cable", "statics", "modes", "passage"] {
+            assert!(all.iter().any(|n| n == m), "m. lacks {m}: {all:?}");
+        }
+        // a model's methods, not a map's or a history's
+        assert!(!all.iter().any(|n| n == "keys" || n == "peak"), "{all:?}");
+        assert!(complete("o.").1.iter().any(|n| n == "keys"));
+        // an unknown receiver falls back to every function name
+        assert_eq!(complete("y.kmh").1, vec!["kmh".to_string()]);
     }
 
     fn session() -> Session {
@@ -736,20 +826,27 @@ mod tests {
         let s = session();
         let names = s.names();
         assert_eq!(
-            complete_word(&names, "hel", 3),
+            complete_word(&names, &HashMap::new(), "hel", 3),
             (0, vec!["help".to_string()])
         );
         assert_eq!(
-            complete_word(&names, "let v = 36.km", 13),
+            complete_word(&names, &HashMap::new(), "let v = 36.km", 13),
             (11, vec!["kmh".to_string()])
         );
-        assert_eq!(complete_word(&names, "whi", 3).1, vec!["while".to_string()]);
+        assert_eq!(
+            complete_word(&names, &HashMap::new(), "whi", 3).1,
+            vec!["while".to_string()]
+        );
         // After a dot, keywords are not methods.
-        assert!(complete_word(&names, "x.whi", 5).1.is_empty());
-        assert!(complete_word(&names, "let a = ", 8).1.is_empty());
+        assert!(complete_word(&names, &HashMap::new(), "x.whi", 5)
+            .1
+            .is_empty());
+        assert!(complete_word(&names, &HashMap::new(), "let a = ", 8)
+            .1
+            .is_empty());
         // The cursor may be inside the line.
         assert_eq!(
-            complete_word(&names, "km(1)", 2),
+            complete_word(&names, &HashMap::new(), "km(1)", 2),
             (0, vec!["kmh".to_string()])
         );
     }
