@@ -15,31 +15,19 @@ fn main() {
     let out = std::env::temp_dir().join(format!("stayrail-fuzz-bench-{}", std::process::id()));
     let r = fuzzer::run(calls, seed, &out);
     println!(
-        "{} calls of {} functions (seed {seed}): {} values, {} errors, {} findings; slowest call {:.2} s: {}",
-        r.calls,
-        r.functions,
-        r.values,
-        r.errors,
-        r.findings.len(),
-        r.slowest.1.as_secs_f64(),
-        r.slowest.0
+        "{}",
+        r.summary(&format!("calls of {} functions (seed {seed})", r.functions))
     );
-    for f in &r.findings {
-        println!("{}\n    {}", f.call, f.what);
-    }
+    print!("{}", r.listed());
     let e = fuzzer::run_examples(calls / 10, seed, &out);
     println!(
-        "{} mutated examples ({} distinct): {} ran, {} errors, {} findings; slowest {:.2} s",
-        e.calls,
-        e.functions,
-        e.values,
-        e.errors,
-        e.findings.len(),
-        e.slowest.1.as_secs_f64(),
+        "{}",
+        e.summary(&format!(
+            "mutated examples of {} documented ones",
+            e.functions
+        ))
     );
-    for f in &e.findings {
-        println!("{}\n    {}", f.call, f.what);
-    }
+    print!("{}", e.listed());
     std::fs::remove_dir_all(&out).ok();
     if !r.findings.is_empty() || !e.findings.is_empty() {
         std::process::exit(1);

@@ -410,13 +410,7 @@ fn mutate(src: &str, gen: &mut Gen) -> String {
 /// Run `count` mutated documented examples drawn with `seed`, each in a fresh engine,
 /// writing into `out` (emptied first).
 pub fn run_examples(count: usize, seed: u64, out: &Path) -> Report {
-    let _ = std::fs::remove_dir_all(out);
-    std::fs::create_dir_all(out).unwrap();
-    let mut env = ScriptEnv::new(out, None);
-    env.limits.operations = 2_000_000;
-    let (mut engine, _) = create_engine(env);
-    engine.on_print(|_| {});
-    engine.on_debug(|_, _, _| {});
+    let engine = quiet_engine(out);
     let ex = examples();
     let mut gen = Gen {
         rng: ChaCha8Rng::seed_from_u64(seed),
@@ -424,38 +418,71 @@ pub fn run_examples(count: usize, seed: u64, out: &Path) -> Report {
     };
     let mut report = Report::default();
     let mut used = BTreeSet::new();
-    let _one_at_a_time = ONE_RUN.lock().unwrap_or_else(|e| e.into_inner());
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
-    let watchdog = Watchdog::new();
+    let guard = Guard::new();
     for _ in 0..count {
         let k = gen.below(ex.len());
         used.insert(k);
         let src = mutate(&ex[k], &mut gen);
-        log(&src);
-        let t0 = Instant::now();
-        watchdog.start();
-        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| engine.run(&src)));
-        watchdog.stop();
-        let took = t0.elapsed();
-        if took > report.slowest.1 {
-            report.slowest = (src.clone(), took);
-        }
-        report.tally(&src, result);
-        for f in files_with_nan(out) {
-            report.findings.push(Finding {
-                call: src.clone(),
-                what: format!("{} holds a NaN", f.display()),
-            });
-            let _ = std::fs::remove_file(f);
-        }
+        report.case(&guard, &src, || engine.run(&src));
+        report.nan_files(out, &src, "");
     }
-    std::panic::set_hook(hook);
     report.functions = used.len();
     report
 }
 
 impl Report {
+    /// One line of what was run, `cases` naming them ("calls of 138 functions").
+    pub fn summary(&self, cases: &str) -> String {
+        format!(
+            "{} {cases}: {} values, {} errors, {} findings; slowest {:.2} s: {}",
+            self.calls,
+            self.values,
+            self.errors,
+            self.findings.len(),
+            self.slowest.1.as_secs_f64(),
+            self.slowest.0
+        )
+    }
+
+    /// The findings, each its case and on the next line what went wrong.
+    pub fn listed(&self) -> String {
+        self.findings
+            .iter()
+            .map(|f| format!("{}\n    {}\n", f.call, f.what))
+            .collect()
+    }
+
+    /// Run one case, `code`, as `run` under `guard`'s watchdog, and count its outcome.
+    fn case(
+        &mut self,
+        guard: &Guard,
+        code: &str,
+        run: impl FnOnce() -> Result<(), Box<rhai::EvalAltResult>>,
+    ) {
+        log(code);
+        let t0 = Instant::now();
+        guard.watchdog.start();
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run));
+        guard.watchdog.stop();
+        let took = t0.elapsed();
+        if took > self.slowest.1 {
+            self.slowest = (code.to_string(), took);
+        }
+        self.tally(code, result);
+    }
+
+    /// A finding for each file under `out` that holds a NaN, blamed on `code` (`by` says
+    /// what else may have written it); the file is removed.
+    fn nan_files(&mut self, out: &Path, code: &str, by: &str) {
+        for f in files_with_nan(out) {
+            self.findings.push(Finding {
+                call: code.to_string(),
+                what: format!("{} holds a NaN{by}", f.display()),
+            });
+            let _ = std::fs::remove_file(f);
+        }
+    }
+
     /// Count one outcome; a panic is a finding.
     fn tally(
         &mut self,
@@ -501,9 +528,11 @@ impl Watchdog {
         use std::sync::atomic::Ordering;
         let started = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(u64::MAX));
         let epoch = Instant::now();
-        let s = started.clone();
+        // the thread holds a weak handle and ends with the watchdog
+        let s = std::sync::Arc::downgrade(&started);
         std::thread::spawn(move || loop {
             std::thread::sleep(Duration::from_millis(200));
+            let Some(s) = s.upgrade() else { return };
             let at = s.load(Ordering::SeqCst);
             if at != u64::MAX && epoch.elapsed().as_millis() as u64 > at + 1000 * CASE_SECONDS {
                 stayrail::interrupt::request();
@@ -563,14 +592,7 @@ fn files_with_nan(dir: &Path) -> Vec<PathBuf> {
 
 /// Make `calls` calls drawn with `seed`, writing into `out` (emptied first).
 pub fn run(calls: usize, seed: u64, out: &Path) -> Report {
-    let _ = std::fs::remove_dir_all(out);
-    std::fs::create_dir_all(out).unwrap();
-    let mut env = ScriptEnv::new(out, None);
-    // a runaway call is stopped by the script limits, not left to run
-    env.limits.operations = 2_000_000;
-    let (mut engine, _) = create_engine(env);
-    engine.on_print(|_| {});
-    engine.on_debug(|_, _, _| {});
+    let engine = quiet_engine(out);
     let ast = engine.compile(PRELUDE).expect("the prelude compiles");
     let mut base = Scope::new();
     engine
@@ -583,10 +605,7 @@ pub fn run(calls: usize, seed: u64, out: &Path) -> Report {
     };
     let mut report = Report::default();
     let mut called = BTreeSet::new();
-    let _one_at_a_time = ONE_RUN.lock().unwrap_or_else(|e| e.into_inner());
-    let watchdog = Watchdog::new();
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
+    let guard = Guard::new();
     for i in 0..calls {
         let s = &sigs[gen.below(sigs.len())];
         called.insert(format!("{}{:?}", s.name, s.params));
@@ -595,31 +614,60 @@ pub fn run(calls: usize, seed: u64, out: &Path) -> Report {
         // every call starts from the prelude's objects (the model handles are shared, so a
         // call that adds to the model adds for the calls after it, as in a session)
         let mut scope = base.clone();
-        let t0 = Instant::now();
-        watchdog.start();
-        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            engine.run_with_scope(&mut scope, &code)
-        }));
-        watchdog.stop();
-        let took = t0.elapsed();
-        if took > report.slowest.1 {
-            report.slowest = (code.clone(), took);
-        }
-        report.tally(&code, result);
+        report.case(&guard, &code, || engine.run_with_scope(&mut scope, &code));
         if i % 50 == 49 || i + 1 == calls {
-            for f in files_with_nan(out) {
-                report.findings.push(Finding {
-                    call: code.clone(),
-                    what: format!(
-                        "{} holds a NaN (written by this or one of the 50 calls before)",
-                        f.display()
-                    ),
-                });
-                let _ = std::fs::remove_file(f);
-            }
+            report.nan_files(
+                out,
+                &code,
+                " (written by this or one of the 50 calls before)",
+            );
         }
     }
-    std::panic::set_hook(hook);
     report.functions = called.len();
     report
+}
+
+/// An engine writing into `out` (emptied first) that prints nothing, with a limit on
+/// operations, so that a runaway call is stopped by the script limits, not left to run.
+fn quiet_engine(out: &Path) -> Engine {
+    let _ = std::fs::remove_dir_all(out);
+    std::fs::create_dir_all(out).unwrap();
+    let mut env = ScriptEnv::new(out, None);
+    env.limits.operations = 2_000_000;
+    let (mut engine, _) = create_engine(env);
+    engine.on_print(|_| {});
+    engine.on_debug(|_, _, _| {});
+    engine
+}
+
+/// A panic hook, as `std::panic::take_hook` gives it.
+type PanicHook = Box<dyn Fn(&std::panic::PanicHookInfo<'_>) + Sync + Send + 'static>;
+
+/// What a fuzz run holds while it runs: the process's one-run lock, a silent panic hook
+/// (the previous one is put back when the run ends) and the watchdog.
+struct Guard {
+    _one_at_a_time: std::sync::MutexGuard<'static, ()>,
+    hook: Option<PanicHook>,
+    watchdog: Watchdog,
+}
+
+impl Guard {
+    fn new() -> Self {
+        let one = ONE_RUN.lock().unwrap_or_else(|e| e.into_inner());
+        let hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(|_| {}));
+        Guard {
+            _one_at_a_time: one,
+            hook: Some(hook),
+            watchdog: Watchdog::new(),
+        }
+    }
+}
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        if let Some(h) = self.hook.take() {
+            std::panic::set_hook(h);
+        }
+    }
 }
