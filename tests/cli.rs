@@ -3,7 +3,7 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
 
 /// A fresh, empty folder for one test.
 fn scratch(tag: &str) -> PathBuf {
@@ -25,7 +25,15 @@ fn stayrail_env(dir: &Path, args: &[&str], stdin: &str, env: &[(&str, &str)]) ->
 
 /// As [`stayrail_env`], with any bytes piped in.
 fn stayrail_bytes(dir: &Path, args: &[&str], stdin: &[u8], env: &[(&str, &str)]) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
+    let mut child = spawn(dir, args, env);
+    child.stdin.take().unwrap().write_all(stdin).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// Start `stayrail ARGS` in `dir` with the environment variables `env` set and its
+/// stdin, stdout and stderr piped.
+fn spawn(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_stayrail"))
         .args(args)
         .envs(env.iter().copied())
         .current_dir(dir)
@@ -33,9 +41,17 @@ fn stayrail_bytes(dir: &Path, args: &[&str], stdin: &[u8], env: &[(&str, &str)])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(stdin).unwrap();
-    child.wait_with_output().unwrap()
+        .unwrap()
+}
+
+/// Send `signal` (`-TERM`, `-INT`, `-KILL`) to `child`.
+fn kill(signal: &str, child: &Child) {
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args([signal, &pid])
+        .status()
+        .unwrap()
+        .success());
 }
 
 fn text(b: &[u8]) -> String {
@@ -298,13 +314,7 @@ fn a_second_run_into_a_folder_in_use_is_refused() {
     // the holder has ended the same run goes through.
     let dir = scratch("lock");
     std::fs::write(dir.join("ok.rhai"), "print(1);").unwrap();
-    let mut holder = Command::new(env!("CARGO_BIN_EXE_stayrail"))
-        .current_dir(&dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut holder = spawn(&dir, &[], &[]);
     let pid = holder.id().to_string();
     // the lock file names its holder once the lock is taken
     let lock = dir.join("out/.stayrail.lock");
@@ -541,22 +551,13 @@ fn a_signal_stops_a_batch_run_with_a_message_and_130() {
     )
     .unwrap();
     for signal in ["-TERM", "-INT"] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
-            .args(["run", "long.rhai"])
-            .current_dir(&dir)
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+        let mut child = spawn(&dir, &["run", "long.rhai"], &[]);
         let mut line = String::new();
         BufReader::new(child.stdout.take().unwrap())
             .read_line(&mut line)
             .unwrap();
         assert_eq!(line, "started\n");
-        let pid = child.id().to_string();
-        let killed = Command::new("kill").args([signal, &pid]).status().unwrap();
-        assert!(killed.success());
+        kill(signal, &child);
         let out = child.wait_with_output().unwrap();
         assert_eq!(out.status.code(), Some(130), "{signal}");
         // the line and column are wherever the script was (the loop, or its set-up)
@@ -655,29 +656,21 @@ fn a_run_stopped_part_way_resumes_to_the_uninterrupted_runs_results() {
         ("-KILL", "transient_1.checkpoint"),
     ] {
         let out = format!("cut{signal}");
-        let child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
-            .args([
+        let child = spawn(
+            &dir,
+            &[
                 "run",
                 "s.rhai",
                 "--out",
                 &out,
                 "--checkpoint-every",
                 "0.005",
-            ])
-            .current_dir(&dir)
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
+            ],
+            &[],
+        );
         let ckpt_path = dir.join(&out).join(ckpt);
         wait_for(&ckpt_path);
-        let pid = child.id().to_string();
-        assert!(Command::new("kill")
-            .args([signal, &pid])
-            .status()
-            .unwrap()
-            .success());
+        kill(signal, &child);
         let cut = child.wait_with_output().unwrap();
         let err = text(&cut.stderr);
         if signal == "-TERM" {
@@ -827,13 +820,7 @@ print(md.count());
 fn ctrl_c_in_the_repl_keeps_a_transients_partial_history() {
     use std::io::{BufRead, BufReader};
     let dir = scratch("partial");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_stayrail"))
-        .current_dir(&dir)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child = spawn(&dir, &[], &[]);
     let input = r#"let m = model(); let a = m.node(0, 0, 0); let b = m.node(0, 0, 1);
 m.fix(a, "all"); m.mass(b, 1000.0); m.spring(a, b, #{ kx: 4e5, ky: 4e5, kz: 4e5 }); m.fix(b, "x y");
 print("started");
@@ -854,12 +841,7 @@ print(h.time().len() == s.step + 1);
     stdout.read_line(&mut line).unwrap();
     assert_eq!(line, "started\n");
     std::thread::sleep(std::time::Duration::from_millis(300));
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
+    kill("-INT", &child);
     let mut rest = String::new();
     std::io::Read::read_to_string(&mut stdout, &mut rest).unwrap();
     let out = child.wait_with_output().unwrap();

@@ -775,15 +775,13 @@ fn draw<DB: DrawingBackend>(
             return Ok(());
         }
     };
-    {
-        cc.configure_series_labels()
-            .position(position)
-            .label_font(("sans-serif", px(20.0)))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .margin(px(12.0))
-            .draw()?;
-    }
+    cc.configure_series_labels()
+        .position(position)
+        .label_font(("sans-serif", px(20.0)))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .margin(px(12.0))
+        .draw()?;
     Ok(())
 }
 

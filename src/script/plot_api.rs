@@ -246,15 +246,15 @@ fn parse(m: &Map) -> Result<(String, Drawing)> {
     }
     // a panel about 300 pixels high, and room for the title and the x axis
     let tall = (300 * n as u32 + 150).clamp(DEFAULT_SIZE.1, *SIZE_RANGE.end());
-    let sized = image_size_or(&o, Chart::default(), (DEFAULT_SIZE.0, tall))?;
+    let (width, height, dpi) = image_options(&o, (DEFAULT_SIZE.0, tall))?;
     Ok((
         file,
         Drawing::Figure(Figure {
             title: chart.title,
             panels,
-            width: sized.width,
-            height: sized.height,
-            dpi: sized.dpi,
+            width,
+            height,
+            dpi,
         }),
     ))
 }
@@ -289,11 +289,17 @@ fn series_list(v: &Dynamic, ctx: &str) -> Result<Vec<Series>> {
 /// (each function's accepted keys list them; the chart's own check reports values out of
 /// range).
 pub(super) fn image_size(o: &Opts, chart: Chart) -> Result<Chart> {
-    image_size_or(o, chart, DEFAULT_SIZE)
+    let (width, height, dpi) = image_options(o, DEFAULT_SIZE)?;
+    Ok(Chart {
+        width,
+        height,
+        dpi,
+        ..chart
+    })
 }
 
-/// As [`image_size`], with another default size.
-fn image_size_or(o: &Opts, chart: Chart, default: (u32, u32)) -> Result<Chart> {
+/// `width`, `height` (`default` when not given) and `dpi` from `o`.
+fn image_options(o: &Opts, default: (u32, u32)) -> Result<(u32, u32, Option<u32>)> {
     // An absurd value becomes u32::MAX, which the check reports with the accepted range.
     let int = |k: &str, d: u32| {
         o.int_or(k, d as usize)
@@ -304,12 +310,7 @@ fn image_size_or(o: &Opts, chart: Chart, default: (u32, u32)) -> Result<Chart> {
     } else {
         None
     };
-    Ok(Chart {
-        width: int("width", default.0)?,
-        height: int("height", default.1)?,
-        dpi,
-        ..chart
-    })
+    Ok((int("width", default.0)?, int("height", default.1)?, dpi))
 }
 
 /// One series map; `ctx` (e.g. `plot: series[2]`) names it in errors.
