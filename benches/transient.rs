@@ -26,6 +26,7 @@ mod common;
 use serde_json::json;
 use stayrail::model::element::{beam::Beam, cable::CableSegment};
 use stayrail::model::{ElementDef, Model};
+use stayrail::results::forces::Sample;
 use stayrail::results::{RecordSpec, Recorder, Reference};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{Damping, Newmark, TransientOptions};
@@ -175,12 +176,14 @@ fn main() {
             cables: vec![0, 16],
             file: out.join(format!("bridge-{level}.csv")),
             reference: Reference::Start,
+            beams: vec![],
+            reactions: vec![],
         };
-        let mut rec = Recorder::new(&b.model, &spec, &st).unwrap();
+        let mut rec = Recorder::new(&b.model, &nm.asm, &spec, &st).unwrap();
         let t = Instant::now();
         for _ in 0..steps {
             nm.step(&mut ts).unwrap();
-            rec.record(&nm.asm, &ts).unwrap();
+            rec.record(&Sample::of(&b.model, &nm, &ts)).unwrap();
         }
         let ms = 1e3 * t.elapsed().as_secs_f64() / steps as f64;
         // One resisting-force assembly (parallel over the threads) and one with the tangent

@@ -278,6 +278,8 @@ fn fryba_moving_force_on_simply_supported_beam() {
             cables: vec![],
             file: file.clone(),
             reference: Reference::AsBuilt,
+            beams: vec![],
+            reactions: vec![],
         };
         let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
         let time = h.time().unwrap();
@@ -720,6 +722,8 @@ fn history_reads_back_records_and_envelopes() {
         cables: vec![1],
         file: file.clone(),
         reference: Reference::AsBuilt,
+        beams: vec![],
+        reactions: vec![],
     };
     let h = transient(&md, &st, &opts, &rec).unwrap();
     let partial = std::fs::read_dir(&dir).unwrap().any(|e| {
@@ -911,6 +915,8 @@ fn a_run_that_stops_keeps_its_converged_records() {
         cables: vec![],
         file: file.clone(),
         reference: Reference::AsBuilt,
+        beams: vec![],
+        reactions: vec![],
     };
     let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
     let stop = h.stopped().expect("the run stops at the load step");

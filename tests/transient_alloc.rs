@@ -3,7 +3,8 @@
 //! line, rigid links, cables, recording to CSV) after the first step has been taken.
 
 use stayrail::model::cable::StaySpec;
-use stayrail::model::{Material, Model, Section};
+use stayrail::model::{ElementDef, Material, Model, Section};
+use stayrail::results::forces::Sample;
 use stayrail::results::{RecordSpec, Recorder, Reference};
 use stayrail::solve::moving::{AxleLoads, MovingLoad};
 use stayrail::solve::newmark::{Damping, Newmark, NewtonMode, TransientOptions};
@@ -128,14 +129,22 @@ fn time_loop_does_not_allocate() {
             cables: vec![0, 1],
             file: file.clone(),
             reference: Reference::Start,
+            // section forces and reactions are recorded without allocating too
+            beams: (0..m.elements.len())
+                .filter(|&e| matches!(m.elements[e], ElementDef::Beam(_)))
+                .take(3)
+                .collect(),
+            reactions: (0..m.nodes.len())
+                .filter(|&n| m.fixed[n].iter().any(|f| *f))
+                .collect(),
         };
-        let mut rec = Recorder::new(&m, &spec, &st).unwrap();
+        let mut rec = Recorder::new(&m, &nm.asm, &spec, &st).unwrap();
         nm.step(&mut ts).unwrap();
-        rec.record(&nm.asm, &ts).unwrap();
+        rec.record(&Sample::of(&m, &nm, &ts)).unwrap();
         let before = ALLOCS.load(Ordering::SeqCst);
         for _ in 0..20 {
             nm.step(&mut ts).unwrap();
-            rec.record(&nm.asm, &ts).unwrap();
+            rec.record(&Sample::of(&m, &nm, &ts)).unwrap();
         }
         let during = ALLOCS.load(Ordering::SeqCst) - before;
         assert!(nm.stats.factorizations >= 2);

@@ -54,6 +54,7 @@ use super::checkpoint::{self, Checkpointer};
 use crate::contact::{ContactModel, RailState};
 use crate::model::Model;
 use crate::progress::Progress;
+use crate::results::forces::Sample;
 use crate::results::{History, RecordSpec, Recorder, RunStats, Stop};
 use crate::solve::assembly::{Assembler, NodeVec};
 use crate::solve::beamline::{BeamLine, PointMap};
@@ -801,7 +802,7 @@ fn passage_on_pool(
         Recorder::values_per_record(model, record),
         TrainRecorder::values_per_record(wheels, train.vehicles.len()),
     )?;
-    let mut rec = Recorder::new(model, record, start)?;
+    let mut rec = Recorder::new(model, &nm.asm, record, start)?;
     let mut trec = TrainRecorder::new(
         &coupling.train,
         steps / every + 1,
@@ -843,7 +844,7 @@ fn passage_on_pool(
             ));
         }
         None => {
-            rec.record(&nm.asm, &ts)?;
+            rec.record(&Sample::of(model, &nm, &ts))?;
             trec.record(&coupling.train, 0.0, front0);
         }
     }
@@ -881,7 +882,7 @@ fn passage_on_pool(
         }
         balance = balance.max(coupling.balance());
         if n % every == 0 || n == steps {
-            rec.record(&nm.asm, &ts)?;
+            rec.record(&Sample::of(model, &nm, &ts))?;
             trec.record(&coupling.train, ts.time, front0 + v * ts.time);
             recorded = ts.time;
         }
@@ -889,7 +890,7 @@ fn passage_on_pool(
     }
     // the last converged state, if the stop fell between records
     if stop.is_some() && ts.time > recorded {
-        rec.record(&nm.asm, &ts)?;
+        rec.record(&Sample::of(model, &nm, &ts))?;
         trec.record(&coupling.train, ts.time, front0 + v * ts.time);
     }
     nm.stats.wall_time = wall.elapsed().as_secs_f64();

@@ -4,6 +4,7 @@
 use super::checkpoint::{self, Checkpointer};
 use crate::model::Model;
 use crate::progress::Progress;
+use crate::results::forces::Sample;
 use crate::results::{check_record_size, History, RecordSpec, Recorder, Stop};
 use crate::solve::newmark::{Newmark, TransientOptions};
 use crate::solve::State;
@@ -40,7 +41,7 @@ fn transient_on_pool(
         Recorder::values_per_record(model, record),
         0,
     )?;
-    let mut rec = Recorder::new(model, record, start)?;
+    let mut rec = Recorder::new(model, &nm.asm, record, start)?;
     let mut progress = Progress::new(opts.progress, steps, opts.dt);
     progress.stage(&format!(
         "transient: {steps} steps of {} s, {} equations",
@@ -70,7 +71,7 @@ fn transient_on_pool(
                 ts.time, ts.step
             ));
         }
-        None => rec.record(&nm.asm, &ts)?,
+        None => rec.record(&Sample::of(model, &nm, &ts))?,
     }
     let mut stop = None;
     while ts.step < steps {
@@ -91,13 +92,13 @@ fn transient_on_pool(
                 return Err(e);
             }
         }
-        rec.record(&nm.asm, &ts)?;
+        rec.record(&Sample::of(model, &nm, &ts))?;
         recorded = ts.time;
         progress.update(ts.step, ts.time, None);
     }
     // sub-steps committed before the failure
     if stop.is_some() && ts.time > recorded {
-        rec.record(&nm.asm, &ts)?;
+        rec.record(&Sample::of(model, &nm, &ts))?;
     }
     nm.stats.wall_time = wall.elapsed().as_secs_f64();
     progress.clear();

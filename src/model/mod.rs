@@ -253,6 +253,22 @@ impl Model {
         }
     }
 
+    /// The beam with element id `id`: an error naming the id if there is no such element
+    /// or it is not a beam (a cable segment, a spring).
+    pub fn check_beam(&self, ctx: &str, id: usize) -> Result<&Beam> {
+        match self.elements.get(id) {
+            Some(ElementDef::Beam(b)) => Ok(b),
+            Some(other) => Err(Error::input(format!(
+                "{ctx}: element {id} is a {}, not a beam",
+                other.element().kind()
+            ))),
+            None => Err(Error::input(format!(
+                "{ctx}: unknown element id {id} (the model has {} elements)",
+                self.elements.len()
+            ))),
+        }
+    }
+
     /// Add a node at `x`; returns its id.
     pub fn add_node(&mut self, x: [f64; 3]) -> Result<usize> {
         if x.iter().any(|c| !c.is_finite()) {

@@ -18,6 +18,9 @@ use crate::solve::assembly::Assembler;
 use crate::solve::dofs::{NodeDofs, NONE};
 pub use crate::solve::newmark::RunStats;
 
+pub mod forces;
+
+use forces::{BeamEnvelope, ForceRecorder, Sample};
 pub mod table;
 use crate::solve::newmark::TransientState;
 use crate::solve::State;
@@ -86,6 +89,12 @@ pub struct RecordSpec {
     pub file: PathBuf,
     /// What displacements are measured from.
     pub reference: Reference,
+    /// Beams (element ids) whose section forces are recorded.
+    #[serde(default)]
+    pub beams: Vec<usize>,
+    /// Supported nodes whose reactions are recorded.
+    #[serde(default)]
+    pub reactions: Vec<usize>,
 }
 
 /// The state recorded displacements (and their envelopes) are measured from.
@@ -158,6 +167,8 @@ pub(crate) struct RecordsMemory {
     /// Its length at the checkpoint.
     pub bytes: u64,
     envelope: Envelope,
+    #[serde(default)]
+    beam_envelope: BeamEnvelope,
 }
 
 /// Streams records to disk during a run and keeps the envelopes.
@@ -166,11 +177,15 @@ pub struct Recorder {
     file: PathBuf,
     tmp: PathBuf,
     nodes: Vec<usize>,
-    /// (stay, segment count) of each recorded cable.
-    cables: Vec<(usize, usize)>,
+    /// (stay, segment count, metallic area) of each recorded cable.
+    cables: Vec<(usize, usize, f64)>,
     /// Element ids of the recorded segments, in column order, and whether each is
     /// tension-only (its committed elastic force is then negative while it hangs slack).
     segments: Vec<(usize, bool)>,
+    /// The section forces of beams and the reactions of supports.
+    forces: ForceRecorder,
+    spec_beams: Vec<usize>,
+    spec_reactions: Vec<usize>,
     envelope: Envelope,
     /// Displacement and rotation vector of each node at the reference state (zero for the
     /// geometry as built). Rotations are subtracted as rotation vectors, exact to the
@@ -233,19 +248,21 @@ pub fn check_step_count(what: &str, duration: f64, dt: f64) -> Result<()> {
 
 impl Recorder {
     /// Values of one record of `spec` on `model` (time, 18 per node, one per cable
-    /// segment), for [`check_record_size`]; ids are checked by [`Recorder::new`].
+    /// segment, 12 per beam, 6 per support), for [`check_record_size`]; ids are checked by
+    /// [`Recorder::new`].
     pub fn values_per_record(model: &Model, spec: &RecordSpec) -> usize {
         let segments: usize = spec
             .cables
             .iter()
             .map(|&c| model.stays.get(c).map_or(0, |s| s.elements.len()))
             .sum();
-        1 + 18 * spec.nodes.len() + segments
+        1 + 18 * spec.nodes.len() + segments + 12 * spec.beams.len() + 6 * spec.reactions.len()
     }
 
     /// Check the request, open the temporary file and write the header; displacements are
     /// measured from `start` or the geometry as built, as `spec.reference` says.
-    pub fn new(model: &Model, spec: &RecordSpec, start: &State) -> Result<Self> {
+    pub fn new(model: &Model, asm: &Assembler, spec: &RecordSpec, start: &State) -> Result<Self> {
+        let forces = ForceRecorder::new(model, asm, &spec.beams, &spec.reactions)?;
         for &n in &spec.nodes {
             model.check_node("record: nodes", n)?;
         }
@@ -254,7 +271,7 @@ impl Recorder {
         for &c in &spec.cables {
             model.check_stay("record: cables", c)?;
             let s = &model.stays[c];
-            cables.push((c, s.elements.len()));
+            cables.push((c, s.elements.len(), s.area));
             segments.extend(s.elements.iter().map(|&e| (e, s.slack)));
         }
         let tmp = tmp_path(&spec.file);
@@ -276,11 +293,12 @@ impl Recorder {
                 }
             }
         }
-        for &(c, ns) in &cables {
+        for &(c, ns, _) in &cables {
             for k in 0..ns {
                 header.push_str(&format!(",c{c}_s{k}"));
             }
         }
+        forces.header(&mut header);
         writeln!(out, "{header}").map_err(io)?;
         let n = model.nodes.len();
         let offset = (0..n)
@@ -300,6 +318,9 @@ impl Recorder {
             nodes: spec.nodes.clone(),
             cables,
             segments,
+            forces,
+            spec_beams: spec.beams.clone(),
+            spec_reactions: spec.reactions.clone(),
             envelope: Envelope {
                 min: vec![[f64::INFINITY; 6]; n],
                 max: vec![[f64::NEG_INFINITY; 6]; n],
@@ -315,8 +336,10 @@ impl Recorder {
         }
     }
 
-    /// Write one row for the state `ts` and update the envelopes (allocation-free).
-    pub fn record(&mut self, asm: &Assembler, ts: &TransientState) -> Result<()> {
+    /// Write one row for the sample's state and update the envelopes (allocation-free).
+    pub fn record(&mut self, sample: &Sample) -> Result<()> {
+        let (asm, ts) = (sample.asm, sample.ts);
+        self.forces.sample(sample);
         let st = &ts.state;
         for n in 0..st.u.len() {
             let rv = st.rotation_vector(n);
@@ -348,6 +371,9 @@ impl Recorder {
                 };
                 write!(self.out, ",{p}")?;
             }
+            for x in &self.forces.values {
+                write!(self.out, ",{x}")?;
+            }
             writeln!(self.out)
         })();
         res.map_err(|e| self.io(e))
@@ -363,6 +389,7 @@ impl Recorder {
             partial: self.tmp.clone(),
             bytes,
             envelope: self.envelope.clone(),
+            beam_envelope: self.forces.envelope.clone(),
         })
     }
 
@@ -403,6 +430,7 @@ impl Recorder {
         })();
         res.map_err(|e| self.io(e))?;
         self.envelope = saved.envelope;
+        self.forces.envelope = saved.beam_envelope;
         Ok(())
     }
 
@@ -415,6 +443,9 @@ impl Recorder {
             nodes,
             cables,
             envelope,
+            forces,
+            spec_beams,
+            spec_reactions,
             ..
         } = self;
         let io = |source| Error::Io {
@@ -429,6 +460,9 @@ impl Recorder {
             file,
             nodes,
             cables,
+            beams: spec_beams,
+            reactions: spec_reactions,
+            beam_envelope: forces.envelope,
             envelope,
             stats,
             last,
@@ -501,7 +535,12 @@ impl std::fmt::Display for Stop {
 pub struct History {
     file: PathBuf,
     nodes: Vec<usize>,
-    cables: Vec<(usize, usize)>,
+    /// (stay, segment count, metallic area) of each recorded cable.
+    cables: Vec<(usize, usize, f64)>,
+    /// Recorded beams and supports, in column order.
+    beams: Vec<usize>,
+    reactions: Vec<usize>,
+    beam_envelope: BeamEnvelope,
     envelope: Envelope,
     stats: RunStats,
     last: TransientState,
@@ -644,10 +683,24 @@ impl History {
         self.series(node, Quantity::Acc, dof)
     }
 
+    /// Metallic area and segment count of recorded cable `cable`.
+    pub fn cable_area(&self, cable: usize) -> Result<(f64, usize)> {
+        self.cables
+            .iter()
+            .find(|c| c.0 == cable)
+            .map(|c| (c.2, c.1))
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "history: cable {cable} was not recorded (recorded cables: {:?}); add it to record.cables",
+                    self.cables()
+                ))
+            })
+    }
+
     /// Tension history (N) of segment `segment` of cable `cable`.
     pub fn tension(&self, cable: usize, segment: usize) -> Result<Vec<f64>> {
         let mut col = 1 + 18 * self.nodes.len();
-        for &(c, ns) in &self.cables {
+        for &(c, ns, _) in &self.cables {
             if c == cable {
                 if segment >= ns {
                     return Err(Error::input(format!(
@@ -663,6 +716,40 @@ impl History {
             "history: cable {cable} was not recorded (recorded cables: {:?}); add it to record.cables",
             self.cables()
         )))
+    }
+
+    /// The first column after the motion and cable columns: the recorded beams' section
+    /// forces, then the supports' reactions.
+    fn force_column(&self) -> usize {
+        1 + 18 * self.nodes.len() + self.cables.iter().map(|c| c.1).sum::<usize>()
+    }
+
+    /// History of section force `component` (0..6, [`forces::COMPONENTS`]) at end `end`
+    /// (0 or 1) of recorded beam `beam`.
+    pub fn beam_force(&self, beam: usize, component: usize, end: usize) -> Result<Vec<f64>> {
+        let Some(k) = self.beams.iter().position(|&b| b == beam) else {
+            return Err(Error::input(format!(
+                "history: beam {beam} was not recorded (recorded beams: {:?}); add it to record.beams",
+                self.beams
+            )));
+        };
+        self.column(self.force_column() + 12 * k + 6 * end + component)
+    }
+
+    /// History of reaction `component` (0..6: fx fy fz mx my mz) at recorded support `node`.
+    pub fn reaction(&self, node: usize, component: usize) -> Result<Vec<f64>> {
+        let Some(k) = self.reactions.iter().position(|&n| n == node) else {
+            return Err(Error::input(format!(
+                "history: the reactions of node {node} were not recorded (recorded supports: {:?}); add it to record.reactions",
+                self.reactions
+            )));
+        };
+        self.column(self.force_column() + 12 * self.beams.len() + 6 * k + component)
+    }
+
+    /// Min and max of the section forces of every structural and recorded beam over the run.
+    pub fn beam_envelope(&self) -> &BeamEnvelope {
+        &self.beam_envelope
     }
 
     /// Copy the records to `path` (whole: temporary file, then rename).

@@ -6,6 +6,7 @@
 //! every example all read the same list.
 
 pub mod args;
+pub mod forces_api;
 mod imports;
 pub mod limits;
 pub mod modal_api;
@@ -211,6 +212,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 /// Every area's registrations, in the order `help()` lists them.
 fn register_all(api: &mut Api) {
     model_api::register(api);
+    forces_api::register(api);
     modal_api::register(api);
     transient_api::register(api);
     track_api::register(api);

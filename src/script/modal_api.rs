@@ -24,7 +24,22 @@ pub struct ModesRef {
 }
 
 impl ModesRef {
-    fn mode(&self, i: &Dynamic, ctx: &str) -> Result<usize> {
+    /// The modes.
+    pub(super) fn modes(&self) -> &Modes {
+        &self.modes
+    }
+
+    /// The model they are of.
+    pub(super) fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The reference state they are about.
+    pub(super) fn state(&self) -> &State {
+        &self.state
+    }
+
+    pub(super) fn mode(&self, i: &Dynamic, ctx: &str) -> Result<usize> {
         let i = index(i, &format!("{ctx}: mode index"))?;
         if i >= self.modes.count() {
             return Err(Error::input(format!(

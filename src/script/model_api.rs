@@ -57,6 +57,7 @@ impl Default for ModelRef {
 /// The result of `m.statics(...)`: the converged state, the reactions and the counters.
 #[derive(Debug, Clone)]
 pub struct StaticsResult {
+    model: ModelRef,
     state: Arc<State>,
     reactions: Arc<Vec<NodeVec>>,
     report: StaticsReport,
@@ -163,6 +164,18 @@ fn statics_options(map: &Map) -> Result<StaticsOptions> {
     })
 }
 
+impl StaticsResult {
+    /// The model the solution is of.
+    pub(super) fn model(&self) -> &ModelRef {
+        &self.model
+    }
+
+    /// The converged state.
+    pub(super) fn state(&self) -> &State {
+        &self.state
+    }
+}
+
 /// Solve the statics of the session's model from its current state; the converged state
 /// becomes the reference state. Warnings go to stderr as well as into the result.
 fn run_statics(
@@ -183,13 +196,14 @@ fn run_statics(
     let reactions = solver.reactions(&trial);
     *state = trial;
     Ok(StaticsResult {
+        model: mr.clone(),
         state: Arc::new(state.clone()),
         reactions: Arc::new(reactions),
         report,
     })
 }
 
-fn tensions(s: &Session, stay: usize) -> Vec<f64> {
+pub(super) fn tensions(s: &Session, stay: usize) -> Vec<f64> {
     s.model.stays[stay]
         .elements
         .iter()

@@ -226,37 +226,35 @@ pub(super) fn integrator(
     Ok(opts)
 }
 
-/// What to record (`record: #{ nodes, cables, reference }`) and where (`file`, default `{stem}_N.csv`
-/// numbered per process) in the output folder.
+/// What to record (`record: #{ nodes, cables, beams, reactions, reference }`) and where
+/// (`file`, default `{stem}_N.csv` numbered per process) in the output folder.
 pub(super) fn record_spec(o: &Opts, ctx: &str, stem: &str, env: &ScriptEnv) -> Result<RecordSpec> {
-    let (nodes, cables, reference) = match o.map_opt("record")? {
-        Some(r) => {
-            let rctx = format!("{ctx}: record");
-            let ro = Opts::new(&r, &rctx, &["nodes", "cables", "reference"])?;
-            let reference = match ro.str_opt("reference")?.as_deref() {
-                None | Some("dead load") => Reference::Start,
-                Some("as built") => Reference::AsBuilt,
-                Some(other) => {
-                    return Err(Error::input(format!(
-                        "{rctx}: 'reference' must be \"dead load\" (the state the run starts from, the default) or \"as built\", got \"{other}\""
-                    )))
-                }
-            };
-            (
-                ro.indices_opt("nodes")?.unwrap_or_default(),
-                ro.indices_opt("cables")?.unwrap_or_default(),
-                reference,
-            )
+    let r = o.map_opt("record")?.unwrap_or_default();
+    let rctx = format!("{ctx}: record");
+    let ro = Opts::new(
+        &r,
+        &rctx,
+        &["nodes", "cables", "beams", "reactions", "reference"],
+    )?;
+    let reference = match ro.str_opt("reference")?.as_deref() {
+        None | Some("dead load") => Reference::Start,
+        Some("as built") => Reference::AsBuilt,
+        Some(other) => {
+            return Err(Error::input(format!(
+                "{rctx}: 'reference' must be \"dead load\" (the state the run starts from, the default) or \"as built\", got \"{other}\""
+            )))
         }
-        None => (Vec::new(), Vec::new(), Reference::Start),
     };
+    let list = |k: &str| ro.indices_opt(k).map(Option::unwrap_or_default);
     let file = match o.str_opt("file")? {
         Some(f) => f,
         None => output::unused_name(&env.out_dir, stem, &RUNS),
     };
     Ok(RecordSpec {
-        nodes,
-        cables,
+        nodes: list("nodes")?,
+        cables: list("cables")?,
+        beams: list("beams")?,
+        reactions: list("reactions")?,
         file: output::resolve(&env.out_dir, &file)?,
         reference,
     })
@@ -391,7 +389,7 @@ pub fn register(api: &mut Api) {
         "transient",
         doc(
             "m.transient(#{ dt, duration, beta, gamma, alpha, damping, moving, loads, initial, record, newton, tol_force, tol_disp, max_iter, max_cuts, file }) -> History",
-            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots; on: where it acts, \"structure\" (default: beams and cables off the track and the masses off it, so that pads and ballast keep only their own dashpots), \"all\", or an array of element ids. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables, reference } streamed to a CSV file (file, default transient_N.csv in the output folder); envelopes cover every node; displacements and envelopes are measured from the state the run starts from (reference: \"dead load\", the default: what the run adds, not the dead-load sag) or from the geometry as built (\"as built\"). A step that does not converge ends the run early with what it computed (h.stopped()). dt and duration in s are required.",
+            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots; on: where it acts, \"structure\" (default: beams and cables off the track and the masses off it, so that pads and ballast keep only their own dashpots), \"all\", or an array of element ids. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables, beams, reactions, reference } streamed to a CSV file (file, default transient_N.csv in the output folder): nodes their motions, cables their segment tensions, beams their section forces (h.beam_force), reactions the reactions of supported nodes (h.reaction); envelopes cover every node, and the section forces of every beam of the structure (h.beam_envelope); displacements and envelopes are measured from the state the run starts from (reference: \"dead load\", the default: what the run adds, not the dead-load sag) or from the geometry as built (\"as built\"). A step that does not converge ends the run early with what it computed (h.stopped()). dt and duration in s are required.",
             example!("print(h);\nprint(h.peak(n[4], \"uz\"));"),
         ),
     )

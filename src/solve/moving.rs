@@ -151,6 +151,26 @@ impl MovingPath {
                 .add_point_load(self.position(i, t), &[0.0, 0.0, -p, 0.0, 0.0, 0.0], fnode);
         }
     }
+
+    /// Add into `f` (element DOFs, global) the consistent loads of the axles on the beam
+    /// between `nodes` (in the element's order) at time `t`: the loads its section forces
+    /// leave out.
+    pub fn add_member_loads(&self, t: f64, nodes: [usize; 2], f: &mut [f64; 12]) {
+        for (i, &p) in self.axles.loads.iter().enumerate() {
+            let Some(pm) = self.line.at(self.position(i, t)) else {
+                continue;
+            };
+            if pm.nodes != nodes {
+                continue;
+            }
+            let load = [0.0, 0.0, -p, 0.0, 0.0, 0.0];
+            for k in 0..2 {
+                for j in 0..6 {
+                    f[6 * k + j] += (0..6).map(|r| pm.c[k][r][j] * load[r]).sum::<f64>();
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -901,6 +901,12 @@ impl<'m> Newmark<'m> {
         &self.opts
     }
 
+    /// The external load (node space) of the last iterate: at the state a step ended in,
+    /// the load it is in equilibrium with (interaction loads included).
+    pub fn external_load(&self) -> &[NodeVec] {
+        &self.fext
+    }
+
     /// External load at time `t` in node space (into `self.fext`): the static load plus
     /// the time-dependent nodal loads plus the moving axles. Allocation-free.
     fn load_at(&mut self, t: f64) {

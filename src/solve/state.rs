@@ -22,6 +22,10 @@ pub struct State {
     /// undeformed state.
     #[serde(default)]
     pub applied: Vec<NodeVec>,
+    /// The gravity (m/s²) whose self-weight `applied` holds: the beams' weight between
+    /// their nodes, which their section forces leave out. Zero in the undeformed state.
+    #[serde(default)]
+    pub gravity: f64,
 }
 
 impl State {
@@ -38,6 +42,7 @@ impl State {
                 .map(|e| e.element().initial_state(model))
                 .collect(),
             applied: vec![[0.0; 6]; n],
+            gravity: 0.0,
         }
     }
 

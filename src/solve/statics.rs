@@ -579,6 +579,9 @@ impl<'m> StaticSolver<'m> {
             }
         }
         report.load_factor = lambda;
+        // the self-weight is in the model's load at full gravity, and in the constant part
+        // at the start state's
+        state.gravity += lambda * (self.model.gravity - state.gravity);
         for ((a, c), l) in state.applied.iter_mut().zip(&self.fconst).zip(&self.flive) {
             for d in 0..6 {
                 a[d] = c[d] + lambda * l[d];

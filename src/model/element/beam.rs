@@ -113,6 +113,55 @@ pub fn default_up(x1: &V3<f64>, x2: &V3<f64>) -> V3<f64> {
     }
 }
 
+/// The corotated frame's axes from the current chord direction `r1` and the mean `q` of
+/// the nodal triads' second axes: `r3` normal to both, `r2 = r3 × r1`.
+fn corotated_axes<T: Real>(r1: V3<T>, q: &V3<T>) -> [V3<T>; 3] {
+    let n = cross(&r1, q);
+    let r3 = scale(norm(&n).recip(), &n);
+    let r2 = cross(&r3, &r1);
+    [r1, r2, r3]
+}
+
+/// The corotated element frame at a trial state (columns: local x along the current chord,
+/// y and z), the frame the local results and the section forces are measured in.
+pub fn corotated_frame(g: &BeamGeom, t: &BeamTrial) -> M3<f64> {
+    let rg1 = mat_mul_f(t.rot1, &g.r0);
+    let rg2 = mat_mul_f(t.rot2, &g.r0);
+    let chord = add(&sub(&g.x2, &g.x1), &sub(&t.u2, &t.u1));
+    let r1 = scale(1.0 / norm(&chord), &chord);
+    let q = scale(0.5, &add(&col(&rg1, 1), &col(&rg2, 1)));
+    let [a, b, c] = corotated_axes(r1, &q);
+    [[a[0], b[0], c[0]], [a[1], b[1], c[1]], [a[2], b[2], c[2]]]
+}
+
+/// Section forces at a beam's two ends from its end actions `s` (the 12 forces and moments
+/// the nodes exert on the element, global axes) in the element frame `frame`: per end
+/// `[N, Vy, Vz, T, My, Mz]`. They are the stress resultants that the part of the beam
+/// towards node 2 exerts on the part towards node 1 (so they agree with the next element's
+/// at a shared node): N tension positive, Vy and Vz along local y and z, T the torque about
+/// local x (right-hand); the bending moments by the curvature they cause, My positive when
+/// the beam is concave towards +z (sagging for local z up: the −z fibres in tension), Mz
+/// positive when concave towards +y. At end 1 the resultants are −S₁, at end 2 +S₂, and a
+/// right-hand moment about y is −My (about z, +Mz).
+pub fn section_forces(s: &[f64; 12], frame: &M3<f64>) -> [[f64; 6]; 2] {
+    let local = |v: &[f64]| -> V3<f64> {
+        std::array::from_fn(|i| (0..3).map(|k| frame[k][i] * v[k]).sum())
+    };
+    std::array::from_fn(|end| {
+        let sign = if end == 0 { -1.0 } else { 1.0 };
+        let f = local(&s[6 * end..6 * end + 3]);
+        let m = local(&s[6 * end + 3..6 * end + 6]);
+        [
+            sign * f[0],
+            sign * f[1],
+            sign * f[2],
+            sign * m[0],
+            -sign * m[1],
+            sign * m[2],
+        ]
+    })
+}
+
 /// Generic resisting force: 12 components (node 1 force, node 1 moment, node 2 force,
 /// node 2 moment; global axes; moments conjugate to spins) and the local results.
 fn force_generic<T: Real>(
@@ -136,10 +185,8 @@ fn force_generic<T: Real>(
     let q1 = col(&rg1, 1);
     let q2 = col(&rg2, 1);
     let q = scale(half, &add(&q1, &q2));
-    let n = cross(&r1, &q);
-    let r3 = scale(norm(&n).recip(), &n);
-    let r2 = cross(&r3, &r1);
-    let rr = [r1, r2, r3];
+    let rr = corotated_axes(r1, &q);
+    let [r1, r2, r3] = rr;
     // Local rotations.
     let local_rot = |rg: &M3<T>| -> (V3<T>, M3<T>, V3<T>, T, T) {
         let mut rb = [[T::from(0.0); 3]; 3];
@@ -346,6 +393,33 @@ impl Beam {
             x2: at.x[1],
             r0: self.frame,
         }
+    }
+
+    /// Section forces at both ends ([`section_forces`], in the corotated frame) at the trial
+    /// motion `at`, with `member` the equivalent nodal loads (element DOFs, global) of what
+    /// acts between the nodes — self-weight, point loads, the element's own inertia with
+    /// the opposite sign — which the resisting force carries and the ends do not.
+    pub fn section_forces(
+        &self,
+        model: &crate::model::Model,
+        at: &super::Trial,
+        member: &[f64; 12],
+    ) -> [[f64; 6]; 2] {
+        let p = model.beam_props(
+            self.material,
+            self.section,
+            model.length_between(self.nodes),
+        );
+        let g = self.geom(at);
+        let t = BeamTrial {
+            u1: at.u[0],
+            u2: at.u[1],
+            rot1: at.rot[0],
+            rot2: at.rot[1],
+        };
+        let (f, _) = resisting_force(&p, &g, &t);
+        let s: [f64; 12] = std::array::from_fn(|i| f[i] - member[i]);
+        section_forces(&s, &corotated_frame(&g, &t))
     }
 }
 
