@@ -178,8 +178,9 @@ fn main() {
             reference: Reference::Start,
             beams: vec![],
             reactions: vec![],
+            vtk: None,
         };
-        let mut rec = Recorder::new(&b.model, &nm.asm, &spec, &st).unwrap();
+        let mut rec = Recorder::new(&b.model, &nm, &spec, &st).unwrap();
         let t = Instant::now();
         for _ in 0..steps {
             nm.step(&mut ts).unwrap();

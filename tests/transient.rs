@@ -280,6 +280,7 @@ fn fryba_moving_force_on_simply_supported_beam() {
             reference: Reference::AsBuilt,
             beams: vec![],
             reactions: vec![],
+            vtk: None,
         };
         let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
         let time = h.time().unwrap();
@@ -724,6 +725,7 @@ fn history_reads_back_records_and_envelopes() {
         reference: Reference::AsBuilt,
         beams: vec![],
         reactions: vec![],
+        vtk: None,
     };
     let h = transient(&md, &st, &opts, &rec).unwrap();
     let partial = std::fs::read_dir(&dir).unwrap().any(|e| {
@@ -917,6 +919,7 @@ fn a_run_that_stops_keeps_its_converged_records() {
         reference: Reference::AsBuilt,
         beams: vec![],
         reactions: vec![],
+        vtk: None,
     };
     let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
     let stop = h.stopped().expect("the run stops at the load step");

@@ -137,8 +137,9 @@ fn time_loop_does_not_allocate() {
             reactions: (0..m.nodes.len())
                 .filter(|&n| m.fixed[n].iter().any(|f| *f))
                 .collect(),
+            vtk: None,
         };
-        let mut rec = Recorder::new(&m, &nm.asm, &spec, &st).unwrap();
+        let mut rec = Recorder::new(&m, &nm, &spec, &st).unwrap();
         nm.step(&mut ts).unwrap();
         rec.record(&Sample::of(&m, &nm, &ts)).unwrap();
         let before = ALLOCS.load(Ordering::SeqCst);

@@ -802,7 +802,7 @@ fn passage_on_pool(
         Recorder::values_per_record(model, record),
         TrainRecorder::values_per_record(wheels, train.vehicles.len()),
     )?;
-    let mut rec = Recorder::new(model, &nm.asm, record, start)?;
+    let mut rec = Recorder::new(model, &nm, record, start)?;
     let mut trec = TrainRecorder::new(
         &coupling.train,
         steps / every + 1,

@@ -41,7 +41,7 @@ fn transient_on_pool(
         Recorder::values_per_record(model, record),
         0,
     )?;
-    let mut rec = Recorder::new(model, &nm.asm, record, start)?;
+    let mut rec = Recorder::new(model, &nm, record, start)?;
     let mut progress = Progress::new(opts.progress, steps, opts.dt);
     progress.stage(&format!(
         "transient: {steps} steps of {} s, {} equations",

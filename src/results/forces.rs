@@ -12,6 +12,7 @@ use crate::model::element::vec3::{cross, mat_vec};
 use crate::model::element::{Element, LocalMatrix};
 use crate::model::{ElementDef, Model};
 use crate::solve::assembly::{Assembler, NodeVec};
+use crate::solve::beamline::PointMap;
 use crate::solve::dofs::NodeDofs;
 use crate::solve::moving::MovingPath;
 use crate::solve::newmark::{Newmark, TransientState};
@@ -178,6 +179,8 @@ pub(crate) struct ForceRecorder {
     recorded: Vec<usize>,
     reactions: Vec<usize>,
     links: Vec<SupportLink>,
+    /// The moving axles on the path at the sample: where each is and its load.
+    axles: Vec<(PointMap, f64)>,
     forces: Vec<EndForces>,
     support_forces: Vec<NodeVec>,
     /// The values of the force columns of the last sample: 12 a recorded beam, 6 a support.
@@ -187,10 +190,12 @@ pub(crate) struct ForceRecorder {
 
 impl ForceRecorder {
     /// Prepare the recording of the section forces of `beams` and the reactions at the
-    /// supported nodes `reactions` (and the envelopes of every structural beam).
+    /// supported nodes `reactions` (and the envelopes of every structural beam), in a run
+    /// with the moving axles `moving`.
     pub fn new(
         model: &Model,
         asm: &Assembler,
+        moving: Option<&MovingPath>,
         beams: &[usize],
         reactions: &[usize],
     ) -> Result<Self> {
@@ -260,6 +265,7 @@ impl ForceRecorder {
             recorded,
             reactions: reactions.to_vec(),
             links,
+            axles: Vec::with_capacity(moving.map_or(0, MovingPath::axle_count)),
             forces: vec![[[0.0; 6]; 2]; n],
             support_forces: vec![[0.0; 6]; reactions.len()],
             values: vec![0.0; 12 * beams.len() + 6 * reactions.len()],
@@ -293,14 +299,23 @@ impl ForceRecorder {
     /// envelopes (allocation-free).
     pub fn sample(&mut self, s: &Sample) {
         let (model, ts) = (s.model, s.ts);
+        match s.moving {
+            Some(mp) => mp.axles_on_path(ts.time, &mut self.axles),
+            None => self.axles.clear(),
+        }
         let motion = |n: usize| super::node_motion(s.asm, ts, n);
         for (k, (e, mass)) in self.beams.iter().enumerate() {
             let ElementDef::Beam(b) = &model.elements[*e] else {
                 continue;
             };
             let mut member = weight_loads(model, b, model.gravity);
-            if let Some(mp) = s.moving {
-                mp.add_member_loads(ts.time, b.nodes, &mut member);
+            for (pm, p) in self.axles.iter().filter(|a| a.0.nodes == b.nodes) {
+                // f_k = C_kᵀ (0, 0, −p, 0, 0, 0): the axle's consistent loads on this beam
+                for k in 0..2 {
+                    for (j, f) in member[6 * k..6 * k + 6].iter_mut().enumerate() {
+                        *f -= pm.c[k][2][j] * p;
+                    }
+                }
             }
             let acc = element_vector(b.nodes.map(|n| motion(n)[2]), 6);
             let inertia = **mass * acc;

@@ -22,7 +22,8 @@ pub mod forces;
 
 use forces::{BeamEnvelope, ForceRecorder, Sample};
 pub mod table;
-use crate::solve::newmark::TransientState;
+pub mod vtk;
+use crate::solve::newmark::{Newmark, TransientState};
 use crate::solve::State;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -95,6 +96,9 @@ pub struct RecordSpec {
     /// Supported nodes whose reactions are recorded.
     #[serde(default)]
     pub reactions: Vec<usize>,
+    /// A ParaView time series of the whole bridge, if asked for.
+    #[serde(default)]
+    pub vtk: Option<vtk::VtkSpec>,
 }
 
 /// The state recorded displacements (and their envelopes) are measured from.
@@ -169,6 +173,8 @@ pub(crate) struct RecordsMemory {
     envelope: Envelope,
     #[serde(default)]
     beam_envelope: BeamEnvelope,
+    #[serde(default)]
+    frames: Option<vtk::FramesMemory>,
 }
 
 /// Streams records to disk during a run and keeps the envelopes.
@@ -184,6 +190,8 @@ pub struct Recorder {
     segments: Vec<(usize, bool)>,
     /// The section forces of beams and the reactions of supports.
     forces: ForceRecorder,
+    /// The ParaView frames, if asked for.
+    frames: Option<vtk::FrameWriter>,
     spec_beams: Vec<usize>,
     spec_reactions: Vec<usize>,
     envelope: Envelope,
@@ -261,8 +269,8 @@ impl Recorder {
 
     /// Check the request, open the temporary file and write the header; displacements are
     /// measured from `start` or the geometry as built, as `spec.reference` says.
-    pub fn new(model: &Model, asm: &Assembler, spec: &RecordSpec, start: &State) -> Result<Self> {
-        let forces = ForceRecorder::new(model, asm, &spec.beams, &spec.reactions)?;
+    pub fn new(model: &Model, nm: &Newmark, spec: &RecordSpec, start: &State) -> Result<Self> {
+        let forces = ForceRecorder::new(model, &nm.asm, nm.moving(), &spec.beams, &spec.reactions)?;
         for &n in &spec.nodes {
             model.check_node("record: nodes", n)?;
         }
@@ -319,6 +327,10 @@ impl Recorder {
             cables,
             segments,
             forces,
+            frames: spec
+                .vtk
+                .as_ref()
+                .map(|v| vtk::FrameWriter::new(v, start, nm.start_time())),
             spec_beams: spec.beams.clone(),
             spec_reactions: spec.reactions.clone(),
             envelope: Envelope {
@@ -340,6 +352,9 @@ impl Recorder {
     pub fn record(&mut self, sample: &Sample) -> Result<()> {
         let (asm, ts) = (sample.asm, sample.ts);
         self.forces.sample(sample);
+        if let Some(f) = &mut self.frames {
+            f.sample(sample)?;
+        }
         let st = &ts.state;
         for n in 0..st.u.len() {
             let rv = st.rotation_vector(n);
@@ -390,6 +405,7 @@ impl Recorder {
             bytes,
             envelope: self.envelope.clone(),
             beam_envelope: self.forces.envelope.clone(),
+            frames: self.frames.as_ref().map(|f| f.memory.clone()),
         })
     }
 
@@ -431,6 +447,9 @@ impl Recorder {
         res.map_err(|e| self.io(e))?;
         self.envelope = saved.envelope;
         self.forces.envelope = saved.beam_envelope;
+        if let (Some(f), Some(m)) = (&mut self.frames, saved.frames) {
+            f.memory = m;
+        }
         Ok(())
     }
 
@@ -444,10 +463,14 @@ impl Recorder {
             cables,
             envelope,
             forces,
+            frames,
             spec_beams,
             spec_reactions,
             ..
         } = self;
+        if let Some(f) = &frames {
+            f.finish()?;
+        }
         let io = |source| Error::Io {
             path: file.display().to_string(),
             source,

@@ -20,6 +20,7 @@ pub mod stdlib_doc;
 pub mod sweep_api;
 pub mod track_api;
 pub mod transient_api;
+pub mod vtk_api;
 
 use crate::Error;
 use rhai::{Dynamic, Engine, EvalAltResult, FuncRegistration, Position};
@@ -213,6 +214,7 @@ pub fn create_engine(env: ScriptEnv) -> (Engine, Arc<Vec<FnDoc>>) {
 fn register_all(api: &mut Api) {
     model_api::register(api);
     forces_api::register(api);
+    vtk_api::register(api);
     modal_api::register(api);
     transient_api::register(api);
     track_api::register(api);

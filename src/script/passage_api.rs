@@ -33,6 +33,7 @@ pub(super) const KEYS: &[&str] = &[
     "irregularity",
     "lead_in",
     "record",
+    "vtk",
     "record_dt",
     "file",
     "damping",

@@ -8,6 +8,7 @@ use super::{doc, Api, OrRhai, Rr, ScriptEnv};
 use crate::analysis::transient::transient;
 use crate::output;
 use crate::plot::{line_chart, Chart, Series};
+use crate::results::vtk::VtkSpec;
 use crate::results::{dof_index, History, Quantity, RecordSpec, Reference, Stop};
 use crate::solve::moving::{AxleLoads, MovingLoad};
 use crate::solve::newmark::{
@@ -37,6 +38,7 @@ const TRANSIENT_KEYS: &[&str] = &[
     "loads",
     "initial",
     "record",
+    "vtk",
     "newton",
     "tol_force",
     "tol_disp",
@@ -250,7 +252,17 @@ pub(super) fn record_spec(o: &Opts, ctx: &str, stem: &str, env: &ScriptEnv) -> R
         Some(f) => f,
         None => output::unused_name(&env.out_dir, stem, &RUNS),
     };
+    let vtk = match o.map_opt("vtk")? {
+        None => None,
+        Some(v) => {
+            let vctx = format!("{ctx}: vtk");
+            let vo = Opts::new(&v, &vctx, &["file", "every"])?;
+            let file = output::resolve(&env.out_dir, &vo.req_str("file")?)?;
+            Some(VtkSpec::new(file, vo.req_num("every")?, &vctx)?)
+        }
+    };
     Ok(RecordSpec {
+        vtk,
         nodes: list("nodes")?,
         cables: list("cables")?,
         beams: list("beams")?,

@@ -18,7 +18,7 @@
 //! are small, so the current frame would change the result only at second order.
 //! Axles before the first node or past the last node carry nothing.
 
-use super::beamline::BeamLine;
+use super::beamline::{BeamLine, PointMap};
 use crate::model::Model;
 use crate::solve::assembly::NodeVec;
 use crate::{Error, Result};
@@ -152,24 +152,21 @@ impl MovingPath {
         }
     }
 
-    /// Add into `f` (element DOFs, global) the consistent loads of the axles on the beam
-    /// between `nodes` (in the element's order) at time `t`: the loads its section forces
-    /// leave out.
-    pub fn add_member_loads(&self, t: f64, nodes: [usize; 2], f: &mut [f64; 12]) {
+    /// The axles on the path at time `t`, each as its interpolation on the beam it is on
+    /// and its load (N, downwards), into `out` (cleared first; allocation-free once `out`
+    /// holds as many as there are axles).
+    pub fn axles_on_path(&self, t: f64, out: &mut Vec<(PointMap, f64)>) {
+        out.clear();
         for (i, &p) in self.axles.loads.iter().enumerate() {
-            let Some(pm) = self.line.at(self.position(i, t)) else {
-                continue;
-            };
-            if pm.nodes != nodes {
-                continue;
-            }
-            let load = [0.0, 0.0, -p, 0.0, 0.0, 0.0];
-            for k in 0..2 {
-                for j in 0..6 {
-                    f[6 * k + j] += (0..6).map(|r| pm.c[k][r][j] * load[r]).sum::<f64>();
-                }
+            if let Some(pm) = self.line.at(self.position(i, t)) {
+                out.push((pm, p));
             }
         }
+    }
+
+    /// How many axles the train has.
+    pub fn axle_count(&self) -> usize {
+        self.axles.loads.len()
     }
 }
 

@@ -901,6 +901,11 @@ impl<'m> Newmark<'m> {
         &self.opts
     }
 
+    /// The time the run started at (s): 0, or where the run it resumes started.
+    pub fn start_time(&self) -> f64 {
+        self.t0
+    }
+
     /// The external load (node space) of the last iterate: at the state a step ended in,
     /// the load it is in equilibrium with (interaction loads included).
     pub fn external_load(&self) -> &[NodeVec] {
