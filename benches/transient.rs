@@ -179,6 +179,7 @@ fn main() {
             beams: vec![],
             reactions: vec![],
             vtk: None,
+            envelopes: Default::default(),
         };
         let mut rec = Recorder::new(&b.model, &nm, &spec, &st).unwrap();
         let t = Instant::now();

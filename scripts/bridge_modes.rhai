@@ -22,8 +22,10 @@ for i in 0..md.count() {
 print(`Sturm check: ${md.sturm()}`);
 for k in first.keys() {
     let i = first[k];
-    print(`first ${k} mode: ${i} at ${md.freq(i)} Hz`);
+    print(`first ${k} mode: mode ${i + 1} (index ${i}) at ${md.freq(i)} Hz`);
     plot_mode(m, md, i, #{ file: `mode_${k}.png` });
 }
 plot_mode(m, md, 0, #{ file: "mode0_plan.png", view: "plan" });
+plot_mode(m, md, 0, #{ file: "mode0_3d.png", view: "oblique" });
+md.export_vtk("modes.vtu");                      // every mode for ParaView
 md.save_csv("modes.csv");

@@ -13,7 +13,7 @@ use rustyline::error::ReadlineError;
 use rustyline::highlight::Highlighter;
 use rustyline::hint::Hinter;
 use rustyline::history::DefaultHistory;
-use rustyline::validate::{ValidationContext, ValidationResult, Validator};
+use rustyline::validate::Validator;
 use rustyline::{CompletionType, Config, Context, Editor};
 use stayrail::interrupt;
 use stayrail::script::run::{innermost, module_file, module_of};
@@ -442,15 +442,8 @@ impl Completer for Helper {
     }
 }
 
-impl Validator for Helper {
-    fn validate(&self, ctx: &mut ValidationContext) -> rustyline::Result<ValidationResult> {
-        Ok(if is_incomplete(ctx.input()) {
-            ValidationResult::Incomplete
-        } else {
-            ValidationResult::Valid(None)
-        })
-    }
-}
+// Lines are gathered by the loop (with a continuation prompt), not by the editor.
+impl Validator for Helper {}
 
 impl Hinter for Helper {
     type Hint = String;
@@ -541,13 +534,18 @@ pub fn run() -> ExitCode {
             env!("CARGO_PKG_VERSION")
         );
     }
+    // the lines of an input still open (a bracket, a block comment, a string)
+    let mut pending = String::new();
     loop {
-        // The validator makes the editor gather lines while brackets are open, also when
-        // the input is piped (read line by line).
-        let src = match ed.readline("stayrail> ") {
-            Ok(src) => src,
-            Err(ReadlineError::Interrupted) => continue,
-            Err(ReadlineError::Eof) => break,
+        let (line, at_end) = match ed.readline(prompt(&pending)) {
+            Ok(line) => (line, false),
+            Err(ReadlineError::Interrupted) => {
+                pending.clear();
+                continue;
+            }
+            // an input left open at the end is evaluated, for Rhai to say what is missing
+            Err(ReadlineError::Eof) if pending.is_empty() => break,
+            Err(ReadlineError::Eof) => (String::new(), true),
             // (the line's bytes are consumed, so reading on reads the next line)
             Err(ReadlineError::Io(e)) if e.kind() == std::io::ErrorKind::InvalidData => {
                 undecodable += 1;
@@ -566,6 +564,16 @@ pub fn run() -> ExitCode {
             }
         };
         undecodable = 0;
+        let src = if pending.is_empty() {
+            line
+        } else {
+            format!("{pending}\n{line}")
+        };
+        if !at_end && is_incomplete(&src) {
+            pending = src;
+            continue;
+        }
+        pending.clear();
         if src.trim().is_empty() {
             continue;
         }
@@ -595,8 +603,20 @@ pub fn run() -> ExitCode {
             h.names = session.names();
             h.methods = session.methods_of_variables();
         }
+        if at_end {
+            break;
+        }
     }
     ExitCode::SUCCESS
+}
+
+/// The prompt: the REPL's own, or the continuation prompt while an input is open.
+fn prompt(pending: &str) -> &'static str {
+    if pending.is_empty() {
+        "stayrail> "
+    } else {
+        "      ... "
+    }
 }
 
 /// Lines in a row that are not valid UTF-8 after which the REPL gives up: the input is not
@@ -608,6 +628,13 @@ mod tests {
     use super::*;
     use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
     use std::time::Duration;
+
+    /// Requirement: while an input is open the REPL shows a continuation prompt.
+    #[test]
+    fn an_open_input_gets_the_continuation_prompt() {
+        assert_eq!(prompt(""), "stayrail> ");
+        assert_eq!(prompt("fn f(x) {"), "      ... ");
+    }
 
     /// The interrupt flag is process-wide: the test that raises it runs alone, the others
     /// together.

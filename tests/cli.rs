@@ -167,6 +167,21 @@ fn the_repl_keeps_its_scope_and_reports_errors_with_a_caret() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Requirement: an input still open when the input ends is evaluated, so that Rhai says
+/// what is missing, and the REPL ends instead of waiting.
+#[test]
+fn the_repl_reports_an_input_left_open_at_the_end() {
+    let dir = scratch("repl-open");
+    let out = stayrail(&dir, &[], "let a = 1;\nprint(a);\nlet b = [1,\n2,\n");
+    let stderr = text(&out.stderr);
+    assert_eq!(text(&out.stdout), "1\n");
+    assert_eq!(
+        stderr,
+        "error: Syntax error: Expecting ']' to end this array literal\n"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Requirement: off a terminal (a batch job's log) a long run still shows how far it is:
 /// a progress line at the interval `STAYRAIL_PROGRESS_SECONDS` asks for (0: every step).
 #[test]

@@ -198,14 +198,15 @@ fn moving_force_midspan_moment_follows_fryba() {
     // with dt: 4.0 % of P at T1/400, 2.2 % at T1/1600, whatever the mesh
     let dt = 1.0 / (f1 * 1600.0);
     let src = format!(
-        "{}m.fix(n[0], \"x y z rx\");\nm.fix(n[{n}], \"y z\");\nlet tl = axle_loads(#{{ loads: [{p}], offsets: [0] }});\nlet h = m.transient(#{{ dt: {dt}, duration: {}, moving: #{{ loads: tl, path: n, speed: {v} }}, record: #{{ beams: [b[{}], b[{}]], reactions: [n[0]] }} }});\nlet t = h.time();\nlet my = h.beam_force(b[{}], \"my\", 2);\nlet right = h.beam_force(b[{}], \"my\", 1);\nprint(`right ${{right.reduce(|s, x| s + \" \" + x, \"\")}}`);\nprint(`t ${{t.reduce(|s, x| s + \" \" + x, \"\")}}`);\nprint(`my ${{my.reduce(|s, x| s + \" \" + x, \"\")}}`);\nlet r = h.reaction(n[0], \"fz\");\nprint(`r ${{r.reduce(|s, x| s + \" \" + x, \"\")}}`);\nlet env = h.beam_envelope(\"my\");\nprint(`env ${{env.max[env.beams.index_of(b[{}])][1]}}`);\nprint(`rx ${{h.reaction(n[0], \"mx\")[3]}}`);",
+        "{}m.fix(n[0], \"x y z rx\");\nm.fix(n[{n}], \"y z\");\nlet tl = axle_loads(#{{ loads: [{p}], offsets: [0] }});\nlet h = m.transient(#{{ dt: {dt}, duration: {}, moving: #{{ loads: tl, path: n, speed: {v} }}, record: #{{ beams: [b[{}], b[{}]], reactions: [n[0]] }} }});\nlet t = h.time();\nlet my = h.beam_force(b[{}], \"my\", 2);\nlet right = h.beam_force(b[{}], \"my\", 1);\nprint(`right ${{right.reduce(|s, x| s + \" \" + x, \"\")}}`);\nprint(`t ${{t.reduce(|s, x| s + \" \" + x, \"\")}}`);\nprint(`my ${{my.reduce(|s, x| s + \" \" + x, \"\")}}`);\nlet r = h.reaction(n[0], \"fz\");\nprint(`r ${{r.reduce(|s, x| s + \" \" + x, \"\")}}`);\nlet env = h.beam_envelope(\"my\");\nprint(`env ${{env.max[env.beams.index_of(b[{}])][1]}}`);\nlet all = m.transient(#{{ dt: {dt}, duration: {}, record: #{{ envelopes: \"structure\" }} }});\nprint(`nenv ${{all.beam_envelope(\"my\").beams.len()}} ${{env.beams.len()}}`);\nprint(`rx ${{h.reaction(n[0], \"mx\")[3]}}`);",
         beam_with_mass(n, l, 0.0, mu),
         l / v,
         n / 2 - 1,
         n / 2,
         n / 2 - 1,
         n / 2,
-        n / 2 - 1
+        n / 2 - 1,
+        2.0 * dt
     );
     let lines = run("fryba", &src).unwrap();
     let (t, my) = (numbers(&lines, "t"), numbers(&lines, "my"));
@@ -235,6 +236,8 @@ fn moving_force_midspan_moment_follows_fryba() {
     let env = numbers(&lines, "env")[0];
     let fe_peak = my.iter().fold(f64::NEG_INFINITY, |a, &x| a.max(x));
     assert_eq!(env, fe_peak, "the envelope holds the recorded peak");
+    // envelopes of the recorded beams by default; of all 20 when asked for the structure
+    assert_eq!(numbers(&lines, "nenv"), [n as f64, 2.0]);
 
     let exact_r: Vec<f64> = t
         .iter()
@@ -318,6 +321,7 @@ print(`h ${hk.max_stress} ${hk.utilisation}`);
         ("h.reaction(a, \"fz\")", "history: the reactions of node 0 were not recorded (recorded supports: []); add it to record.reactions"),
         ("m.transient(#{ dt: 0.01, duration: 0.05, record: #{ reactions: [2] } })", "record: reactions: node 2 is not supported in any direction"),
         ("m.transient(#{ dt: 0.01, duration: 0.05, record: #{ beams: [0] } })", "record: beams: element 0 is a cable segment, not a beam"),
+        ("m.transient(#{ dt: 0.01, duration: 0.05, record: #{ envelopes: \"all\" } })", "transient: record: 'envelopes' must be \"structure\" (every beam that is not a rail) or an array of beam ids, got all"),
     ];
     for (call, want) in errors {
         let src = format!("{model}\n{call};");

@@ -281,6 +281,7 @@ fn fryba_moving_force_on_simply_supported_beam() {
             beams: vec![],
             reactions: vec![],
             vtk: None,
+            envelopes: Default::default(),
         };
         let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
         let time = h.time().unwrap();
@@ -726,6 +727,7 @@ fn history_reads_back_records_and_envelopes() {
         beams: vec![],
         reactions: vec![],
         vtk: None,
+        envelopes: Default::default(),
     };
     let h = transient(&md, &st, &opts, &rec).unwrap();
     let partial = std::fs::read_dir(&dir).unwrap().any(|e| {
@@ -920,6 +922,7 @@ fn a_run_that_stops_keeps_its_converged_records() {
         beams: vec![],
         reactions: vec![],
         vtk: None,
+        envelopes: Default::default(),
     };
     let h = transient(&md, &State::undeformed(&md), &opts, &rec).unwrap();
     let stop = h.stopped().expect("the run stops at the load step");

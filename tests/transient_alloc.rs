@@ -138,6 +138,7 @@ fn time_loop_does_not_allocate() {
                 .filter(|&n| m.fixed[n].iter().any(|f| *f))
                 .collect(),
             vtk: None,
+            envelopes: Default::default(),
         };
         let mut rec = Recorder::new(&m, &nm, &spec, &st).unwrap();
         nm.step(&mut ts).unwrap();

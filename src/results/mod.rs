@@ -93,6 +93,9 @@ pub struct RecordSpec {
     /// Beams (element ids) whose section forces are recorded.
     #[serde(default)]
     pub beams: Vec<usize>,
+    /// Beams whose section-force envelopes are kept besides the recorded ones.
+    #[serde(default)]
+    pub envelopes: forces::EnvelopeBeams,
     /// Supported nodes whose reactions are recorded.
     #[serde(default)]
     pub reactions: Vec<usize>,
@@ -270,7 +273,14 @@ impl Recorder {
     /// Check the request, open the temporary file and write the header; displacements are
     /// measured from `start` or the geometry as built, as `spec.reference` says.
     pub fn new(model: &Model, nm: &Newmark, spec: &RecordSpec, start: &State) -> Result<Self> {
-        let forces = ForceRecorder::new(model, &nm.asm, nm.moving(), &spec.beams, &spec.reactions)?;
+        let forces = ForceRecorder::new(
+            model,
+            &nm.asm,
+            nm.moving(),
+            &spec.beams,
+            &spec.envelopes,
+            &spec.reactions,
+        )?;
         for &n in &spec.nodes {
             model.check_node("record: nodes", n)?;
         }
@@ -770,7 +780,8 @@ impl History {
         self.column(self.force_column() + 12 * self.beams.len() + 6 * k + component)
     }
 
-    /// Min and max of the section forces of every structural and recorded beam over the run.
+    /// Min and max of the section forces of the enveloped beams over the run (the
+    /// recorded ones and those the record's `envelopes` names).
     pub fn beam_envelope(&self) -> &BeamEnvelope {
         &self.beam_envelope
     }

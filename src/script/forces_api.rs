@@ -1,11 +1,13 @@
 //! Script names of internal forces: `m.beam_forces`, `st.beam_forces`, `md.beam_forces`,
-//! `h.beam_force`, `h.beam_envelope`, `h.reaction`, `m.cable_check`, `h.cable_check`.
+//! `m.beam_between`, `h.beam_force`, `h.beam_envelope`, `h.reaction`, `m.cable_check`,
+//! `h.cable_check`.
 
 use super::modal_api::ModesRef;
 use super::model_api::{tensions, ModelRef, StaticsResult};
 use super::opts::{index, to_array, Opts};
 use super::transient_api::HistoryRef;
 use super::{doc, Api, OrRhai, Rr};
+use crate::model::ElementDef;
 use crate::results::forces::{
     cable_stress, component, end_index, modal_beam_forces, static_beam_forces, EndForces,
     COMPONENTS, F_PU, REACTION_NAMES,
@@ -109,6 +111,33 @@ pub fn register(api: &mut Api) {
         );
 
     api.reg(
+        "beam_between",
+        doc(
+            "m.beam_between(a, b) -> beam id",
+            "The beam joining nodes a and b (in either order), to read the section forces along a line of nodes that a generator returns (a deck, a tower). An error names the nodes when no beam joins them.",
+            "let m = model();\nlet steel = material(#{ e: 2.0e11 });\nlet s = section(#{ a: 0.01, iy: 1e-4, iz: 1e-4, j: 2e-4 });\nlet a = m.node(0, 0, 0);\nlet b = m.node(4, 0, 0);\nlet e = m.beam(a, b, steel, s);\nif m.beam_between(b, a) != e { throw \"beam_between\"; }",
+        ),
+    )
+    .register_into_engine(api.engine, |m: &mut ModelRef, a: Dynamic, b: Dynamic| -> Rr<i64> {
+        let f = || -> Result<i64> {
+            let (a, b) = (index(&a, "beam_between: node id")?, index(&b, "beam_between: node id")?);
+            let s = m.read();
+            s.model.check_node("beam_between", a)?;
+            s.model.check_node("beam_between", b)?;
+            s.model
+                .elements
+                .iter()
+                .position(|e| match e {
+                    ElementDef::Beam(beam) => beam.nodes == [a, b] || beam.nodes == [b, a],
+                    _ => false,
+                })
+                .map(|e| e as i64)
+                .ok_or_else(|| Error::input(format!("beam_between: no beam joins nodes {a} and {b}")))
+        };
+        f().rhai()
+    });
+
+    api.reg(
         "beam_force",
         doc(
             "h.beam_force(beam, force, end) -> [value per record]",
@@ -155,8 +184,8 @@ pub fn register(api: &mut Api) {
         "beam_envelope",
         doc(
             "h.beam_envelope(force) -> #{ beams, min, max }",
-            "Least and largest value over the run of a section force (\"n\", \"vy\", \"vz\", \"t\", \"my\" or \"mz\") at both ends of every beam of the structure (not the rails of a laid track) and of every recorded beam: beams their element ids, min and max one [end 1, end 2] per beam, in the same order. The design envelope along the deck and the towers.",
-            "let m = model();\nlet steel = material(#{ e: 2.1e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 0.01, iz: 0.02, j: 0.01 });\nlet n = [];\nfor i in 0..=8 { n.push(m.node(i * 2.5, 0, 0)); }\nfor i in 0..8 { m.beam(n[i], n[i + 1], steel, s); }\nm.fix(n[0], \"x y z rx\");\nm.fix(n[8], \"y z\");\nlet tl = axle_loads(#{ loads: [1e5], offsets: [0] });\nlet h = m.transient(#{ dt: 0.005, duration: 0.6, moving: #{ loads: tl, path: n, speed: 40 } });\nlet env = h.beam_envelope(\"my\");\nprint(env.max[3][1]);  // the largest sagging moment at midspan",
+            "Least and largest value over the run of a section force (\"n\", \"vy\", \"vz\", \"t\", \"my\" or \"mz\") at both ends of the recorded beams and of those named by record: #{ envelopes } (\"structure\": every beam that is not a rail of a laid track, the deck and the towers; or an array of ids): beams their element ids (ascending), min and max one [end 1, end 2] per beam, in the same order. The design envelope along the deck and the towers. Each enveloped beam costs its section forces at every step (all the beams of a 30,000-DOF bridge add about 18 % to a step), so they are kept only where asked for.",
+            "let m = model();\nlet steel = material(#{ e: 2.1e11, rho: 7850 });\nlet s = section(#{ a: 0.05, iy: 0.01, iz: 0.02, j: 0.01 });\nlet n = [];\nfor i in 0..=8 { n.push(m.node(i * 2.5, 0, 0)); }\nfor i in 0..8 { m.beam(n[i], n[i + 1], steel, s); }\nm.fix(n[0], \"x y z rx\");\nm.fix(n[8], \"y z\");\nlet tl = axle_loads(#{ loads: [1e5], offsets: [0] });\nlet h = m.transient(#{ dt: 0.005, duration: 0.6, moving: #{ loads: tl, path: n, speed: 40 },\n                       record: #{ envelopes: \"structure\" } });\nlet env = h.beam_envelope(\"my\");\nprint(env.max[3][1]);  // the largest sagging moment at midspan",
         ),
     )
     .register_into_engine(api.engine, |h: &mut HistoryRef, c: &str| -> Rr<Map> {

@@ -99,13 +99,37 @@ fn run_modes(m: &ModelRef, opts: &ModalOptions) -> Result<ModesRef> {
     })
 }
 
-/// The 2D projection of a point for a view: elevation (x, z), plan (x, y), section (y, z).
+/// The 2D projection of a point for a view: elevation (x, z), plan (x, y), section (y, z),
+/// or oblique: the cabinet projection, x to the right and z up at full scale, y receding
+/// up and to the right at 45° and half scale. (An isometric view would draw a bridge, a
+/// thousand metres long and thirty wide, as a thin diagonal; the oblique view keeps the
+/// deck level and the towers upright and still parts the cable planes.)
 fn project(view: &str, p: [f64; 3]) -> (f64, f64) {
+    let k = 0.5 * std::f64::consts::FRAC_1_SQRT_2;
     match view {
         "plan" => (p[0], p[1]),
         "section" => (p[1], p[2]),
+        "oblique" => (p[0] + k * p[1], p[2] + k * p[1]),
         _ => (p[0], p[2]),
     }
+}
+
+/// The elements a mode plot draws: beams and cable segments of the structure (not springs,
+/// and not the rails of a laid track, which run on over the approaches), with both nodes
+/// in the band `y_band` of y as built if one is given (one cable plane at a time).
+fn drawn(model: &Model, y_band: Option<(f64, f64)>) -> Vec<usize> {
+    let track: std::collections::HashSet<usize> = model.track_elements.iter().copied().collect();
+    (0..model.elements.len())
+        .filter(|e| !track.contains(e) && !matches!(model.elements[*e], ElementDef::Spring(_)))
+        .filter(|&e| {
+            y_band.is_none_or(|(lo, hi)| {
+                model.elements[e]
+                    .nodes()
+                    .iter()
+                    .all(|&n| (lo..=hi).contains(&model.nodes[n][1]))
+            })
+        })
+        .collect()
 }
 
 /// Draw mode `i` over the undeformed structure.
@@ -113,15 +137,31 @@ fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Resu
     let o = Opts::new(
         o,
         "plot_mode",
-        &["file", "view", "scale", "title", "width", "height", "dpi"],
+        &[
+            "file", "view", "scale", "title", "y_band", "width", "height", "dpi",
+        ],
     )?;
     let file = o.req_str("file")?;
     let view = o.str_opt("view")?.unwrap_or_else(|| "elevation".into());
-    if !["elevation", "plan", "section"].contains(&view.as_str()) {
+    if !["elevation", "plan", "section", "oblique"].contains(&view.as_str()) {
         return Err(Error::input(format!(
-            "plot_mode: 'view' must be \"elevation\", \"plan\" or \"section\", got \"{view}\""
+            "plot_mode: 'view' must be \"elevation\", \"plan\", \"section\" or \"oblique\", got \"{view}\""
         )));
     }
+    let y_band = match o.get("y_band") {
+        None => None,
+        Some(v) => match v.clone().into_array().ok().as_deref() {
+            Some([lo, hi]) => {
+                let (lo, hi) = (finite(lo, "plot_mode: 'y_band'")?, finite(hi, "plot_mode: 'y_band'")?);
+                Some((lo.min(hi), lo.max(hi)))
+            }
+            _ => {
+                return Err(Error::input(
+                    "plot_mode: 'y_band' must be [y_min, y_max] (m): the band of y the drawn elements lie in",
+                ))
+            }
+        },
+    };
     let (model, state) = (&*m.model, &*m.state);
     let shapes = m.modes.shapes(i)?;
     let peak = shapes
@@ -143,16 +183,14 @@ fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Resu
     };
     let f = m.modes.freq(i)?;
     let kind = m.modes.kind(i)?.as_str();
+    // labels count modes from 1, as engineers do; the index i counts from 0, as arrays
     let mut shape = Series {
-        name: format!("mode {i} (×{scale:.3e})"),
+        name: format!("mode {} (×{scale:.3e})", i + 1),
         style: Style::Segments,
         ..Series::default()
     };
-    for e in &model.elements {
-        if matches!(e, ElementDef::Spring(_)) {
-            continue;
-        }
-        for n in e.nodes() {
+    for e in drawn(model, y_band) {
+        for n in model.elements[e].nodes() {
             let x = state.position(model, n);
             let (a, b) = project(&view, x);
             under.x.push(a);
@@ -171,12 +209,13 @@ fn plot_mode(m: &ModesRef, i: usize, o: &Map, out_dir: &std::path::Path) -> Resu
     let (xl, yl) = match view.as_str() {
         "plan" => ("x (m)", "y (m)"),
         "section" => ("y (m)", "z (m)"),
+        "oblique" => ("x (m; y recedes at 45°, half scale)", "z (m)"),
         _ => ("x (m)", "z (m)"),
     };
     let chart = Chart {
         title: o
             .str_opt("title")?
-            .unwrap_or_else(|| format!("Mode {i}: {f:.4} Hz, {kind} ({view})")),
+            .unwrap_or_else(|| format!("Mode {}: {f:.4} Hz, {kind} ({view})", i + 1)),
         x_label: xl.into(),
         y_label: yl.into(),
         series: vec![under, shape],
@@ -424,8 +463,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "plot_mode",
         doc(
-            "plot_mode(m, md, i, #{ file, view, scale, title, width, height, dpi }) -> path",
-            "Draw mode i over the structure (beams and cable segments; the structure in its reference state, the mode shape scaled by `scale`, default 8% of the model size over the largest modal translation). view: \"elevation\" (x–z, default), \"plan\" (x–y) or \"section\" (y–z). The title gives the mode number, frequency and kind. Image options as for `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
+            "plot_mode(m, md, i, #{ file, view, scale, title, y_band, width, height, dpi }) -> path",
+            "Draw mode i over the structure (beams and cable segments, not the rails of a laid track, so the plot spans the bridge and not its approaches; the structure in its reference state in light grey, the mode shape scaled by `scale`, default 8% of the model size over the largest modal translation). view: \"elevation\" (x–z, default), \"plan\" (x–y), \"section\" (y–z) or \"oblique\" (3D: x across and z up at full scale, y receding at 45° and half scale, so that the deck stays level and the cable planes part). y_band: [y_min, y_max] draws only the elements lying in that band of y (m), one cable plane at a time. The title gives the mode number counted from 1 (index 0 is \"Mode 1\"), its frequency and kind. Image options as for `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
             example!("print(plot_mode(m, md, 0, #{ file: \"mode0.png\" }));"),
         ),
     )
@@ -480,4 +519,61 @@ pub fn register(api: &mut Api) {
         }
         Ok(out)
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::script::{create_engine, ScriptEnv};
+
+    /// Requirement: a mode plot spans the bridge, not the rails of its approaches; y_band
+    /// keeps one cable plane; its title counts modes from 1; the oblique view moves a point
+    /// by y/(2√2) right and up.
+    #[test]
+    fn mode_plots_draw_the_bridge_counted_from_one() {
+        let out = std::env::temp_dir().join(format!("stayrail-modeplot-{}", std::process::id()));
+        let (engine, _) = create_engine(ScriptEnv::new(out.clone(), None));
+        let src = r#"
+            import "bridges" as bridges;
+            let b = bridges::cable_stayed(#{ span: 100.0, stays: 3, segments: 2 });
+            let m = b.model;
+            m.track(#{ deck: b.deck, approach: 40.0 });
+            m.gravity(9.81);
+            m.statics();
+            let md = m.modes(#{ count: 1 });
+            plot_mode(m, md, 0, #{ file: "mode.svg" });
+            m
+        "#;
+        let m: ModelRef = engine.eval(src).unwrap();
+        let svg = std::fs::read_to_string(out.join("mode.svg")).unwrap();
+        assert!(svg.contains("Mode 1: "), "the title counts from 1");
+        let s = m.read();
+        let model = &s.model;
+        let xs = |els: &[usize]| {
+            els.iter()
+                .flat_map(|&e| model.elements[e].nodes())
+                .map(|n| model.nodes[n][0])
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                    (lo.min(x), hi.max(x))
+                })
+        };
+        let all: Vec<usize> = (0..model.elements.len()).collect();
+        let (lo, hi) = xs(&all);
+        let (dlo, dhi) = xs(&drawn(model, None));
+        // the rails run on 40 m (to a sleeper spacing) past the deck; the plot stops at its ends
+        assert!(
+            (dlo - lo - 40.0).abs() < 0.6 && (hi - dhi - 40.0).abs() < 0.6,
+            "all {lo}..{hi}, drawn {dlo}..{dhi}"
+        );
+        let left = drawn(model, Some((0.1, 100.0)));
+        assert!(!left.is_empty() && left.len() < drawn(model, None).len());
+        assert!(left.iter().all(|&e| model.elements[e]
+            .nodes()
+            .iter()
+            .all(|&n| model.nodes[n][1] > 0.0)));
+        // y = 2√2 recedes 1 right and 1 up
+        let (x, y) = project("oblique", [2.0, 2.0 * 2f64.sqrt(), 3.0]);
+        assert!((x - 3.0).abs() < 1e-12 && (y - 4.0).abs() < 1e-12);
+        std::fs::remove_dir_all(&out).ok();
+    }
 }

@@ -8,6 +8,7 @@ use super::{doc, Api, OrRhai, Rr, ScriptEnv};
 use crate::analysis::transient::transient;
 use crate::output;
 use crate::plot::{line_chart, Chart, Series};
+use crate::results::forces::EnvelopeBeams;
 use crate::results::vtk::VtkSpec;
 use crate::results::{dof_index, History, Quantity, RecordSpec, Reference, Stop};
 use crate::solve::moving::{AxleLoads, MovingLoad};
@@ -236,7 +237,14 @@ pub(super) fn record_spec(o: &Opts, ctx: &str, stem: &str, env: &ScriptEnv) -> R
     let ro = Opts::new(
         &r,
         &rctx,
-        &["nodes", "cables", "beams", "reactions", "reference"],
+        &[
+            "nodes",
+            "cables",
+            "beams",
+            "envelopes",
+            "reactions",
+            "reference",
+        ],
     )?;
     let reference = match ro.str_opt("reference")?.as_deref() {
         None | Some("dead load") => Reference::Start,
@@ -261,8 +269,21 @@ pub(super) fn record_spec(o: &Opts, ctx: &str, stem: &str, env: &ScriptEnv) -> R
             Some(VtkSpec::new(file, vo.req_num("every")?, &vctx)?)
         }
     };
+    let envelopes = match ro.get("envelopes") {
+        None => EnvelopeBeams::Recorded,
+        Some(v) if v.clone().into_string().is_ok_and(|s| s == "structure") => {
+            EnvelopeBeams::Structure
+        }
+        Some(v) if v.is_array() => EnvelopeBeams::List(ro.indices_opt("envelopes")?.unwrap_or_default()),
+        Some(v) => {
+            return Err(Error::input(format!(
+                "{rctx}: 'envelopes' must be \"structure\" (every beam that is not a rail) or an array of beam ids, got {v}"
+            )))
+        }
+    };
     Ok(RecordSpec {
         vtk,
+        envelopes,
         nodes: list("nodes")?,
         cables: list("cables")?,
         beams: list("beams")?,
@@ -401,7 +422,7 @@ pub fn register(api: &mut Api) {
         "transient",
         doc(
             "m.transient(#{ dt, duration, beta, gamma, alpha, damping, moving, loads, initial, record, newton, tol_force, tol_disp, max_iter, max_cuts, file }) -> History",
-            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots; on: where it acts, \"structure\" (default: beams and cables off the track and the masses off it, so that pads and ballast keep only their own dashpots), \"all\", or an array of element ids. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables, beams, reactions, reference } streamed to a CSV file (file, default transient_N.csv in the output folder): nodes their motions, cables their segment tensions, beams their section forces (h.beam_force), reactions the reactions of supported nodes (h.reaction); envelopes cover every node, and the section forces of every beam of the structure (h.beam_envelope); displacements and envelopes are measured from the state the run starts from (reference: \"dead load\", the default: what the run adds, not the dead-load sag) or from the geometry as built (\"as built\"). A step that does not converge ends the run early with what it computed (h.stopped()). dt and duration in s are required.",
+            "Nonlinear time-history analysis by Newmark-β (default average acceleration, beta 0.25, gamma 0.5) or HHT-α (alpha in [−1/3, 0], which sets beta and gamma), with Newton iterations per step (newton: \"modified\" keeps the factorisation while convergence is fast, or \"full\"), sub-stepping and a clear error when a step will not converge. It starts from the model's current state (after statics: the self-weight state, whose loads stay applied) and leaves that state unchanged. damping: #{ zeta, f1, f2 } or #{ a0, a1 } for Rayleigh damping C = a0·M + a1·K0 (K0: the tangent at the start state, fixed for the run), plus the springs' dashpots; on: where it acts, \"structure\" (default: beams and cables off the track and the masses off it, so that pads and ballast keep only their own dashpots), \"all\", or an array of element ids. moving: #{ loads: axle_loads(...), path: [deck node ids in order], speed (m/s), start (m along the path of the first axle at t = 0, default 0) } applied through the beams' shape functions; axles off the path carry nothing. loads: [#{ node, dof, times, values }] time-dependent nodal loads (linear in time, zero outside the table). initial: #{ disp: [#{ node, dof, value }], vel: [...] } for free vibration. record: #{ nodes, cables, beams, envelopes, reactions, reference } streamed to a CSV file (file, default transient_N.csv in the output folder): nodes their motions, cables their segment tensions, beams their section forces (h.beam_force), reactions the reactions of supported nodes (h.reaction), envelopes the beams whose section-force envelopes are kept besides the recorded ones (\"structure\": every beam that is not a rail, or an array of ids; h.beam_envelope); the displacement envelopes cover every node; displacements and envelopes are measured from the state the run starts from (reference: \"dead load\", the default: what the run adds, not the dead-load sag) or from the geometry as built (\"as built\"). A step that does not converge ends the run early with what it computed (h.stopped()). dt and duration in s are required.",
             example!("print(h);\nprint(h.peak(n[4], \"uz\"));"),
         ),
     )
