@@ -55,7 +55,7 @@ fn missing_required_key_lists_the_accepted_keys() {
     ));
     assert_eq!(
         e,
-        "bad.rhai:6:3: cable: missing key 'tension'; accepted keys: e, area, tension, rho, segments, slack"
+        "bad.rhai:6:3: cable: missing key 'tension'; accepted keys: e, area, tension, rho, segments, slack, name"
     );
 }
 

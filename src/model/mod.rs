@@ -198,6 +198,12 @@ pub struct Model {
     /// left out.
     #[serde(default)]
     pub track_nodes: Vec<usize>,
+    /// Names given to nodes (`m.node(x, y, z, #{ name })`), for histories, files and plots.
+    #[serde(default)]
+    pub node_names: std::collections::BTreeMap<usize, String>,
+    /// Names given to stays (`m.cable(a, b, #{ name })`), such as the drawings' "C40".
+    #[serde(default)]
+    pub cable_names: std::collections::BTreeMap<usize, String>,
 }
 
 fn positive(ctx: &str, key: &str, x: f64) -> Result<f64> {
@@ -267,6 +273,62 @@ impl Model {
                 self.elements.len()
             ))),
         }
+    }
+
+    /// Give `name` to node or cable `id` in `names` (`what` says which, for errors): a name
+    /// is unique among its kind, not empty, and without commas, quotes or line breaks, so
+    /// that it can head a CSV column.
+    pub fn set_name(
+        names: &mut std::collections::BTreeMap<usize, String>,
+        what: &str,
+        id: usize,
+        name: &str,
+    ) -> Result<()> {
+        if name.trim().is_empty() || name.contains([',', '"', '\n', '\r']) {
+            return Err(Error::input(format!(
+                "{what}: name \"{name}\" must not be empty nor hold commas, quotes or line breaks"
+            )));
+        }
+        if let Some((other, _)) = names.iter().find(|(k, v)| v.as_str() == name && **k != id) {
+            return Err(Error::input(format!(
+                "{what}: name \"{name}\" is already {what} {other}'s"
+            )));
+        }
+        names.insert(id, name.to_string());
+        Ok(())
+    }
+
+    /// The id of the node or cable named `name` in `names`, or an error that lists the
+    /// names there are.
+    pub fn by_name(
+        names: &std::collections::BTreeMap<usize, String>,
+        what: &str,
+        ctx: &str,
+        name: &str,
+    ) -> Result<usize> {
+        names
+            .iter()
+            .find(|(_, v)| v.as_str() == name)
+            .map(|(k, _)| *k)
+            .ok_or_else(|| {
+                let known: Vec<String> = names.values().map(|v| format!("\"{v}\"")).collect();
+                Error::input(format!(
+                    "{ctx}: no {what} is named \"{name}\" (named {what}s: {})",
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ))
+            })
+    }
+
+    /// The label of node `n` in files and plots: its name, or "node n".
+    pub fn node_label(&self, n: usize) -> String {
+        self.node_names
+            .get(&n)
+            .cloned()
+            .unwrap_or_else(|| format!("node {n}"))
     }
 
     /// Add a node at `x`; returns its id.

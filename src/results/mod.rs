@@ -195,6 +195,8 @@ pub struct Recorder {
     forces: ForceRecorder,
     /// The ParaView frames, if asked for.
     frames: Option<vtk::FrameWriter>,
+    /// How plots name each recorded node.
+    node_labels: Vec<String>,
     spec_beams: Vec<usize>,
     spec_reactions: Vec<usize>,
     envelope: Envelope,
@@ -304,16 +306,27 @@ impl Recorder {
         }
         let mut out = BufWriter::with_capacity(1 << 16, std::fs::File::create(&tmp).map_err(io)?);
         let mut header = String::from("time");
+        // columns are headed by the names given, else by n{id} and c{id}
         for &n in &spec.nodes {
+            let label = model
+                .node_names
+                .get(&n)
+                .cloned()
+                .unwrap_or_else(|| format!("n{n}"));
             for q in [Quantity::Disp, Quantity::Vel, Quantity::Acc] {
                 for d in DOF_NAMES {
-                    header.push_str(&format!(",n{n}_{}_{d}", q.name()));
+                    header.push_str(&format!(",{label}_{}_{d}", q.name()));
                 }
             }
         }
         for &(c, ns, _) in &cables {
+            let label = model
+                .cable_names
+                .get(&c)
+                .cloned()
+                .unwrap_or_else(|| format!("c{c}"));
             for k in 0..ns {
-                header.push_str(&format!(",c{c}_s{k}"));
+                header.push_str(&format!(",{label}_s{k}"));
             }
         }
         forces.header(&mut header);
@@ -341,6 +354,7 @@ impl Recorder {
                 .vtk
                 .as_ref()
                 .map(|v| vtk::FrameWriter::new(v, start, nm.start_time())),
+            node_labels: spec.nodes.iter().map(|&n| model.node_label(n)).collect(),
             spec_beams: spec.beams.clone(),
             spec_reactions: spec.reactions.clone(),
             envelope: Envelope {
@@ -474,6 +488,7 @@ impl Recorder {
             envelope,
             forces,
             frames,
+            node_labels,
             spec_beams,
             spec_reactions,
             ..
@@ -495,6 +510,7 @@ impl Recorder {
             cables,
             beams: spec_beams,
             reactions: spec_reactions,
+            node_labels,
             beam_envelope: forces.envelope,
             envelope,
             stats,
@@ -573,6 +589,8 @@ pub struct History {
     /// Recorded beams and supports, in column order.
     beams: Vec<usize>,
     reactions: Vec<usize>,
+    /// How plots name each recorded node: its name, or "node id".
+    node_labels: Vec<String>,
     beam_envelope: BeamEnvelope,
     envelope: Envelope,
     stats: RunStats,
@@ -598,6 +616,22 @@ impl History {
     /// Recorded nodes.
     pub fn nodes(&self) -> &[usize] {
         &self.nodes
+    }
+
+    /// How plots name recorded node `node`: its name, or "node id".
+    pub fn node_label(&self, node: usize) -> String {
+        self.nodes
+            .iter()
+            .position(|&n| n == node)
+            .map_or_else(|| format!("node {node}"), |k| self.node_labels[k].clone())
+    }
+
+    /// The recorded node named `name`, if any.
+    pub fn node_named(&self, name: &str) -> Option<usize> {
+        self.node_labels
+            .iter()
+            .position(|l| l == name)
+            .map(|k| self.nodes[k])
     }
 
     /// Recorded cables (stay ids).

@@ -63,13 +63,21 @@ pub struct StaticsResult {
     report: StaticsReport,
 }
 
+/// A node given by its id or its name.
 fn node_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
+    if let Some(name) = v.read_lock::<rhai::ImmutableString>() {
+        return Model::by_name(&m.node_names, "node", ctx, &name);
+    }
     let id = index(v, &format!("{ctx}: node id"))?;
     m.check_node(ctx, id)?;
     Ok(id)
 }
 
-fn stay_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
+/// A cable given by its id or its name.
+pub(super) fn stay_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
+    if let Some(name) = v.read_lock::<rhai::ImmutableString>() {
+        return Model::by_name(&m.cable_names, "cable", ctx, &name);
+    }
     let id = index(v, &format!("{ctx}: cable id"))?;
     m.check_stay(ctx, id)?;
     Ok(id)
@@ -278,9 +286,9 @@ pub fn register(api: &mut Api) {
     api.reg(
         "node",
         doc(
-            "m.node(x, y, z) -> id",
-            "Add a node at (x, y, z) in metres (x along the bridge, y lateral to the left, z up); returns its id. A node touched only by cables or springs carries ux uy uz; one touched by a beam also rx ry rz.",
-            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(10.0, 0.0, 2.5);\nprint(b);",
+            "m.node(x, y, z [, #{ name }]) -> id",
+            "Add a node at (x, y, z) in metres (x along the bridge, y lateral to the left, z up); returns its id. A node touched only by cables or springs carries ux uy uz; one touched by a beam also rx ry rz. name: a name of its own (unique; no commas, quotes or line breaks) that the model's functions take in place of the id (m.disp(\"P2 top\")) and that records and plots show.",
+            "let m = model();\nlet a = m.node(0, 0, 0);\nlet b = m.node(10.0, 0.0, 2.5, #{ name: \"P2 top\" });\nm.fix(a, \"all\");\nprint(m.disp(\"P2 top\"));",
         ),
     )
     .register_into_engine(
@@ -292,6 +300,31 @@ pub fn register(api: &mut Api) {
                 finite(&z, "node: z").rhai()?,
             ];
             Ok(m.write().model.add_node(p).rhai()? as i64)
+        },
+    );
+    api.reg("node", Doc::Overload).register_into_engine(
+        api.engine,
+        |m: &mut ModelRef, x: Dynamic, y: Dynamic, z: Dynamic, o: Map| -> Rr<i64> {
+            let f = || -> Result<i64> {
+                let o = Opts::new(&o, "node", &["name"])?;
+                let p = [
+                    finite(&x, "node: x")?,
+                    finite(&y, "node: y")?,
+                    finite(&z, "node: z")?,
+                ];
+                let name = o.req_str("name")?;
+                let mut s = m.write();
+                Model::set_name(
+                    &mut s.model.node_names.clone(),
+                    "node",
+                    s.model.nodes.len(),
+                    &name,
+                )?;
+                let id = s.model.add_node(p)?;
+                Model::set_name(&mut s.model.node_names, "node", id, &name)?;
+                Ok(id as i64)
+            };
+            f().rhai()
         },
     );
 
@@ -361,8 +394,8 @@ pub fn register(api: &mut Api) {
     api.reg(
         "cable",
         doc(
-            "m.cable(a, b, #{ e, area, tension, rho, segments, slack }) -> cable id",
-            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus at its initial stress P0/area), slack (default true: tension-only, as a real stay; false lets the cable carry compression, and statics warns when it does).",
+            "m.cable(a, b, #{ e, area, tension, rho, segments, slack, name }) -> cable id",
+            "A stay cable from node a to node b, modelled as the updated-Lagrangian truss of Zhu et al. (2019, Eq. 7–10). Required: e (Pa), area (m²), tension = the initial force P0 (N) of every segment in the straight geometry as built — not the tension at the self-weight state, which statics computes (read it with m.tension) and m.shape adjusts. Optional: rho (kg/m³, default 7850; include the sheath in it), segments (default 10; n > 1 = MECS with n − 1 internal 3-DOF nodes; 1 = OECS, one element with Ernst's equivalent modulus at its initial stress P0/area), slack (default true: tension-only, as a real stay; false lets the cable carry compression, and statics warns when it does), name (the drawings' name, such as \"C40\": unique, no commas, quotes or line breaks; the model's functions take it in place of the id, m.tension(\"C40\"), and records and plots show it).",
             "let m = model();\nlet a = m.node(0, 0, 100);\nlet b = m.node(150, 0, 0);\nm.fix(a, \"all\");\nm.fix(b, \"all\");\nlet c = m.cable(a, b, #{ e: 1.95e11, area: 0.0157, tension: 5.0e6, segments: 10 });\nprint(m.cable_nodes(c));",
         ),
     )
@@ -371,7 +404,7 @@ pub fn register(api: &mut Api) {
             let mut s = m.write();
             let a = node_of(&s.model, "cable", &a)?;
             let b = node_of(&s.model, "cable", &b)?;
-            let o = Opts::new(&o, "cable", &["e", "area", "tension", "rho", "segments", "slack"])?;
+            let o = Opts::new(&o, "cable", &["e", "area", "tension", "rho", "segments", "slack", "name"])?;
             let spec = StaySpec {
                 e: o.req_num("e")?,
                 area: o.req_num("area")?,
@@ -380,7 +413,16 @@ pub fn register(api: &mut Api) {
                 segments: o.int_or("segments", 10)?,
                 slack: o.bool_or("slack", true)?,
             };
-            Ok(s.model.add_stay(a, b, spec)? as i64)
+            let name = o.str_opt("name")?;
+            if let Some(n) = &name {
+                // checked before the stay is added, so that a bad name adds nothing
+                Model::set_name(&mut s.model.cable_names.clone(), "cable", s.model.stays.len(), n)?;
+            }
+            let id = s.model.add_stay(a, b, spec)?;
+            if let Some(n) = &name {
+                Model::set_name(&mut s.model.cable_names, "cable", id, n)?;
+            }
+            Ok(id as i64)
         };
         f().rhai()
     });

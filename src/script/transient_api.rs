@@ -24,6 +24,22 @@ use std::sync::Arc;
 #[derive(Debug, Clone)]
 pub struct HistoryRef(pub Arc<History>);
 
+impl HistoryRef {
+    /// A recorded node given by its id or by its name.
+    fn node(&self, v: &Dynamic, ctx: &str) -> Result<usize> {
+        match v.read_lock::<rhai::ImmutableString>() {
+            Some(name) => self.0.node_named(&name).ok_or_else(|| {
+                Error::input(format!(
+                    "{ctx}: no recorded node is named \"{}\" (recorded nodes: {:?})",
+                    name.as_str(),
+                    self.0.nodes()
+                ))
+            }),
+            None => index(v, &format!("{ctx}: node id")),
+        }
+    }
+}
+
 /// Runs made so far in this process: default history files are numbered so that two runs
 /// of one script never share a file.
 static RUNS: AtomicUsize = AtomicUsize::new(0);
@@ -444,7 +460,7 @@ pub fn register(api: &mut Api) {
 
     let series_fn = |name: &'static str, q: Quantity| {
         move |h: &mut HistoryRef, node: Dynamic, dir: &str| -> Rr<Array> {
-            let node = index(&node, &format!("{name}: node id")).rhai()?;
+            let node = h.node(&node, name).rhai()?;
             let d = dof_index(dir).rhai()?;
             Ok(to_array(&h.0.series(node, q, d).rhai()?))
         }
@@ -564,7 +580,7 @@ if s != () { print(s.message); }"),
         "plot_history",
         doc(
             "plot_history(h, #{ file, series: [[node, dir], ...], kind, title, width, height, dpi })",
-            "Plot recorded histories against time: each series is a [node, direction] pair; kind: \"disp\" (default), \"vel\" or \"acc\". Image options as for `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
+            "Plot recorded histories against time: each series is a [node, direction] pair (the node by id or by name), named in the legend by the node's name or \"node id\"; kind: \"disp\" (default), \"vel\" or \"acc\"; title by default says what is drawn (\"Displacement of P2 top uz\"). Image options as for `plot`: the file's extension (.png or .svg), `width`, `height`, `dpi`.",
             example!("plot_history(h, #{ file: \"midspan.png\", series: [[n[4], \"uz\"]], kind: \"disp\" });"),
         ),
     )
@@ -577,10 +593,10 @@ if s != () { print(s.message); }"),
             )?;
             let kind = o.str_opt("kind")?.unwrap_or_else(|| "disp".into());
             let q = Quantity::from_name(&kind)?;
-            let unit = match q {
-                Quantity::Disp => "m",
-                Quantity::Vel => "m/s",
-                Quantity::Acc => "m/s²",
+            let (unit, what) = match q {
+                Quantity::Disp => ("m", "Displacement"),
+                Quantity::Vel => ("m/s", "Velocity"),
+                Quantity::Acc => ("m/s²", "Acceleration"),
             };
             let t = h.0.time()?;
             let list = o.req("series")?.clone().try_cast::<Array>().ok_or_else(|| {
@@ -591,15 +607,18 @@ if s != () { print(s.message); }"),
                 let pair = p.clone().try_cast::<Array>().filter(|a| a.len() == 2).ok_or_else(|| {
                     Error::input(format!("plot_history: series[{i}] must be [node, dir]"))
                 })?;
-                let node = index(&pair[0], &format!("plot_history: series[{i}] node"))?;
+                let node = h.node(&pair[0], &format!("plot_history: series[{i}] node"))?;
                 let dir = pair[1].clone().into_string().map_err(|_| {
                     Error::input(format!("plot_history: series[{i}] direction must be a string"))
                 })?;
                 let y = h.0.series(node, q, dof_index(&dir)?)?;
-                series.push(Series::line(format!("node {node} {dir}"), t.clone(), y));
+                series.push(Series::line(format!("{} {dir}", h.0.node_label(node)), t.clone(), y));
             }
+            // the default title names what is drawn: "Displacement of P2 top ux, node 4 uz"
+            let names: Vec<&str> = series.iter().map(|s| s.name.as_str()).collect();
+            let title = format!("{what} of {}", names.join(", "));
             let chart = Chart {
-                title: o.str_opt("title")?.unwrap_or_default(),
+                title: o.str_opt("title")?.unwrap_or(title),
                 x_label: "time (s)".into(),
                 y_label: format!("{kind} ({unit})"),
                 series,
