@@ -3,35 +3,15 @@
 //! reference is computed here from beam theory (and, for the moving force, from the modal
 //! series of Frýba's solution).
 
-use stayrail::script::{create_engine, ScriptEnv};
+mod common;
+
+use common::{numbers, run_printing};
 use std::f64::consts::PI;
-use std::sync::{Arc, Mutex};
 
-fn out_dir(tag: &str) -> std::path::PathBuf {
-    std::env::temp_dir().join(format!("stayrail-forces-{tag}-{}", std::process::id()))
-}
-
-/// Run a script; returns its printed lines, or its error message.
+/// Run a script with its output in a folder of its own.
 fn run(tag: &str, src: &str) -> Result<Vec<String>, String> {
-    let (mut engine, _) = create_engine(ScriptEnv::new(out_dir(tag), None));
-    let printed = Arc::new(Mutex::new(Vec::<String>::new()));
-    let sink = printed.clone();
-    engine.on_print(move |s| sink.lock().unwrap().push(s.to_string()));
-    engine.run(src).map_err(|e| e.to_string())?;
-    let out = printed.lock().unwrap().clone();
-    Ok(out)
-}
-
-/// The numbers of the printed line that starts with `key`.
-fn numbers(lines: &[String], key: &str) -> Vec<f64> {
-    lines
-        .iter()
-        .find(|l| l.split_whitespace().next() == Some(key))
-        .unwrap_or_else(|| panic!("no line '{key}' in {lines:?}"))
-        .split_whitespace()
-        .skip(1)
-        .map(|x| x.parse().unwrap())
-        .collect()
+    let dir = std::env::temp_dir().join(format!("stayrail-forces-{tag}-{}", std::process::id()));
+    run_printing(&dir, src)
 }
 
 /// A straight beam along x of `n` elements over `length`, nodes in `n`, beams in `b`; E I

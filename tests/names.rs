@@ -2,18 +2,11 @@
 //! ids by the model's functions and by a history's, and head the record file's columns and
 //! the plots' legends; a name that is taken, empty or not fit for a CSV header is refused.
 
-use stayrail::script::{create_engine, ScriptEnv};
-use std::sync::{Arc, Mutex};
+mod common;
 
 fn run(tag: &str, src: &str) -> Result<Vec<String>, String> {
     let dir = std::env::temp_dir().join(format!("stayrail-names-{tag}-{}", std::process::id()));
-    let (mut engine, _) = create_engine(ScriptEnv::new(dir, None));
-    let printed = Arc::new(Mutex::new(Vec::<String>::new()));
-    let sink = printed.clone();
-    engine.on_print(move |s| sink.lock().unwrap().push(s.to_string()));
-    engine.run(src).map_err(|e| e.to_string())?;
-    let out = printed.lock().unwrap().clone();
-    Ok(out)
+    common::run_printing(&dir, src)
 }
 
 const MODEL: &str = r#"

@@ -2,36 +2,15 @@
 //! run's time series are written as VTK files that a VTK reader (vtkio's) reads back with
 //! the values the script sees.
 
-use stayrail::script::{create_engine, ScriptEnv};
+mod common;
+
+use common::{numbers, run_printing as run};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 use vtkio::model::{Attribute, DataSet, IOBuffer, Piece, UnstructuredGridPiece, VertexNumbers};
 use vtkio::Vtk;
 
 fn out_dir(tag: &str) -> PathBuf {
     std::env::temp_dir().join(format!("stayrail-vtk-{tag}-{}", std::process::id()))
-}
-
-/// Run a script in the output folder `dir`; returns its printed lines, or its error.
-fn run(dir: &Path, src: &str) -> Result<Vec<String>, String> {
-    let (mut engine, _) = create_engine(ScriptEnv::new(dir.to_path_buf(), None));
-    let printed = Arc::new(Mutex::new(Vec::<String>::new()));
-    let sink = printed.clone();
-    engine.on_print(move |s| sink.lock().unwrap().push(s.to_string()));
-    engine.run(src).map_err(|e| e.to_string())?;
-    let out = printed.lock().unwrap().clone();
-    Ok(out)
-}
-
-fn numbers(lines: &[String], key: &str) -> Vec<f64> {
-    lines
-        .iter()
-        .find(|l| l.split_whitespace().next() == Some(key))
-        .unwrap_or_else(|| panic!("no line '{key}' in {lines:?}"))
-        .split_whitespace()
-        .skip(1)
-        .map(|x| x.parse().unwrap())
-        .collect()
 }
 
 /// Read a `.vtu` back with vtkio: its one piece.

@@ -1,11 +1,12 @@
-//! Helpers shared by the railway integration tests.
+//! Helpers shared by the integration tests.
 
 use stayrail::contact::profile::{RailProfile, WheelProfile};
 use stayrail::contact::{ContactModel, ContactParams};
 use stayrail::script::railway::Vehicle;
 use stayrail::script::{create_engine, ScriptEnv};
 use stayrail::train::VehicleParams;
-use std::sync::Arc;
+use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 /// The flanged 1:20 cone ("worn", the earlier default wheel) of radius `r0` on a canted
 /// CHN60 rail: its contact jumps between separate valleys and to the flange.
@@ -70,4 +71,29 @@ pub fn time_31(
         t0.elapsed().as_secs_f64() * 1e6 / vehicle_steps,
         r.iterations as f64 / vehicle_steps,
     )
+}
+
+/// Run a script with its output folder `dir`; returns the lines it printed, or its error.
+#[allow(dead_code)]
+pub fn run_printing(dir: &Path, src: &str) -> Result<Vec<String>, String> {
+    let (mut engine, _) = create_engine(ScriptEnv::new(dir.to_path_buf(), None));
+    let printed = Arc::new(Mutex::new(Vec::<String>::new()));
+    let sink = printed.clone();
+    engine.on_print(move |s| sink.lock().unwrap().push(s.to_string()));
+    engine.run(src).map_err(|e| e.to_string())?;
+    let out = printed.lock().unwrap().clone();
+    Ok(out)
+}
+
+/// The numbers after the first word of the printed line whose first word is `key`.
+#[allow(dead_code)]
+pub fn numbers(lines: &[String], key: &str) -> Vec<f64> {
+    lines
+        .iter()
+        .find(|l| l.split_whitespace().next() == Some(key))
+        .unwrap_or_else(|| panic!("no line '{key}' in {lines:?}"))
+        .split_whitespace()
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect()
 }

@@ -395,6 +395,16 @@ impl Beam {
         }
     }
 
+    /// The beam's view of the trial motion of its nodes.
+    fn trial<'a>(at: &super::Trial<'a>) -> BeamTrial<'a> {
+        BeamTrial {
+            u1: at.u[0],
+            u2: at.u[1],
+            rot1: at.rot[0],
+            rot2: at.rot[1],
+        }
+    }
+
     /// Section forces at both ends ([`section_forces`], in the corotated frame) at the trial
     /// motion `at`, with `member` the equivalent nodal loads (element DOFs, global) of what
     /// acts between the nodes — self-weight, point loads, the element's own inertia with
@@ -411,12 +421,7 @@ impl Beam {
             model.length_between(self.nodes),
         );
         let g = self.geom(at);
-        let t = BeamTrial {
-            u1: at.u[0],
-            u2: at.u[1],
-            rot1: at.rot[0],
-            rot2: at.rot[1],
-        };
+        let t = Self::trial(at);
         let (f, _) = resisting_force(&p, &g, &t);
         let s: [f64; 12] = std::array::from_fn(|i| f[i] - member[i]);
         section_forces(&s, &corotated_frame(&g, &t))
@@ -452,12 +457,7 @@ impl super::Element for Beam {
         let l0 = model.length_between(self.nodes);
         let p = model.beam_props(self.material, self.section, l0);
         let g = self.geom(at);
-        let t = BeamTrial {
-            u1: at.u[0],
-            u2: at.u[1],
-            rot1: at.rot[0],
-            rot2: at.rot[1],
-        };
+        let t = Self::trial(at);
         *f = resisting_force(&p, &g, &t).0;
         if let Some(k) = k {
             let kt = tangent(&p, &g, &t);
