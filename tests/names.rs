@@ -26,7 +26,7 @@ m.statics();
 #[test]
 fn names_stand_for_ids_and_head_records() {
     let src = format!(
-        "{MODEL}print(m.tension(\"C40\") == m.tension(c));\nprint(m.disp(\"P2 top\") == m.disp(a));\nlet h = m.transient(#{{ dt: 0.01, duration: 0.03, record: #{{ nodes: [a, mid], cables: [c] }}, file: \"run.csv\" }});\nprint(h.disp(\"P2 top\", \"uz\") == h.disp(a, \"uz\"));\nprint(plot_history(h, #{{ file: \"p.svg\", series: [[\"P2 top\", \"ux\"], [mid, \"uz\"]] }}));"
+        "{MODEL}print(m.tension(\"C40\") == m.tension(c));\nprint(m.disp(\"P2 top\") == m.disp(a));\nlet h = m.transient(#{{ dt: 0.01, duration: 0.03, record: #{{ nodes: [a, mid], cables: [c] }}, file: \"run.csv\" }});\nprint(h.disp(\"P2 top\", \"uz\") == h.disp(a, \"uz\") && h.tension(\"C40\", 1) == h.tension(c, 1) && h.cable_check(\"C40\").max_stress == h.cable_check(c).max_stress && m.cable_check(\"C40\").utilisation == m.cable_check(c).utilisation);\nprint(plot_history(h, #{{ file: \"p.svg\", series: [[\"P2 top\", \"ux\"], [mid, \"uz\"]] }}));"
     );
     let lines = run("use", &src).unwrap();
     assert_eq!(&lines[..3], ["true", "true", "true"]);

@@ -197,6 +197,8 @@ pub struct Recorder {
     frames: Option<vtk::FrameWriter>,
     /// How plots name each recorded node.
     node_labels: Vec<String>,
+    /// The names of the recorded cables that have one.
+    cable_names: Vec<(usize, String)>,
     spec_beams: Vec<usize>,
     spec_reactions: Vec<usize>,
     envelope: Envelope,
@@ -355,6 +357,11 @@ impl Recorder {
                 .as_ref()
                 .map(|v| vtk::FrameWriter::new(v, start, nm.start_time())),
             node_labels: spec.nodes.iter().map(|&n| model.node_label(n)).collect(),
+            cable_names: spec
+                .cables
+                .iter()
+                .filter_map(|c| model.cable_names.get(c).map(|n| (*c, n.clone())))
+                .collect(),
             spec_beams: spec.beams.clone(),
             spec_reactions: spec.reactions.clone(),
             envelope: Envelope {
@@ -489,6 +496,7 @@ impl Recorder {
             forces,
             frames,
             node_labels,
+            cable_names,
             spec_beams,
             spec_reactions,
             ..
@@ -511,6 +519,7 @@ impl Recorder {
             beams: spec_beams,
             reactions: spec_reactions,
             node_labels,
+            cable_names,
             beam_envelope: forces.envelope,
             envelope,
             stats,
@@ -591,6 +600,8 @@ pub struct History {
     reactions: Vec<usize>,
     /// How plots name each recorded node: its name, or "node id".
     node_labels: Vec<String>,
+    /// The names of the recorded cables that have one.
+    cable_names: Vec<(usize, String)>,
     beam_envelope: BeamEnvelope,
     envelope: Envelope,
     stats: RunStats,
@@ -624,6 +635,11 @@ impl History {
             .iter()
             .position(|&n| n == node)
             .map_or_else(|| format!("node {node}"), |k| self.node_labels[k].clone())
+    }
+
+    /// The recorded cable named `name`, if any.
+    pub fn cable_named(&self, name: &str) -> Option<usize> {
+        self.cable_names.iter().find(|c| c.1 == name).map(|c| c.0)
     }
 
     /// The recorded node named `name`, if any.

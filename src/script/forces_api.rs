@@ -238,8 +238,7 @@ pub fn register(api: &mut Api) {
 fn model_cable_check(m: &ModelRef, c: Dynamic, o: Option<Map>) -> Result<Map> {
     let f_pu = f_pu(o, "cable_check")?;
     let mut s = m.write();
-    let c = index(&c, "cable_check: cable id")?;
-    s.model.check_stay("cable_check", c)?;
+    let c = super::model_api::stay_of(&s.model, "cable_check", &c)?;
     let super::model_api::Session { model, state } = &mut *s;
     state.extend_to(model);
     let stress = cable_stress(&s.model, c, &tensions(&s, c));
@@ -249,7 +248,7 @@ fn model_cable_check(m: &ModelRef, c: Dynamic, o: Option<Map>) -> Result<Map> {
 
 fn history_cable_check(h: &HistoryRef, c: Dynamic, o: Option<Map>) -> Result<Map> {
     let f_pu = f_pu(o, "cable_check")?;
-    let c = index(&c, "cable_check: cable id")?;
+    let c = h.cable(&c, "cable_check")?;
     let (area, segments) = h.0.cable_area(c)?;
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for k in 0..segments {

@@ -38,6 +38,20 @@ impl HistoryRef {
             None => index(v, &format!("{ctx}: node id")),
         }
     }
+
+    /// A recorded cable given by its id or by its name.
+    pub(super) fn cable(&self, v: &Dynamic, ctx: &str) -> Result<usize> {
+        match v.read_lock::<rhai::ImmutableString>() {
+            Some(name) => self.0.cable_named(&name).ok_or_else(|| {
+                Error::input(format!(
+                    "{ctx}: no recorded cable is named \"{}\" (recorded cables: {:?})",
+                    name.as_str(),
+                    self.0.cables()
+                ))
+            }),
+            None => index(v, &format!("{ctx}: cable id")),
+        }
+    }
 }
 
 /// Runs made so far in this process: default history files are numbered so that two runs
@@ -491,7 +505,7 @@ pub fn register(api: &mut Api) {
         .register_into_engine(
             api.engine,
             |h: &mut HistoryRef, cable: Dynamic, seg: Dynamic| -> Rr<Array> {
-                let c = index(&cable, "tension: cable id").rhai()?;
+                let c = h.cable(&cable, "tension").rhai()?;
                 let k = index(&seg, "tension: segment").rhai()?;
                 Ok(to_array(&h.0.tension(c, k).rhai()?))
             },
