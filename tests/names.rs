@@ -70,6 +70,10 @@ fn bad_names_are_refused() {
             "m.disp(\"P3\")",
             "disp: no node is named \"P3\" (named nodes: \"P2 top\")",
         ),
+        (
+            "m.transient(#{ dt: 0.01, duration: 0.02, record: #{ cables: [c] } }).tension(\"C41\", 0)",
+            "tension: no recorded cable is named \"C41\" (recorded cables: [0])",
+        ),
     ] {
         let e = run("bad", &format!("{MODEL}{call};")).unwrap_err();
         assert!(e.contains(want), "{call}: {e}");
