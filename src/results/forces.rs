@@ -28,14 +28,25 @@ pub const COMPONENTS: [&str; 6] = ["n", "vy", "vz", "t", "my", "mz"];
 /// The section forces of one beam: `[N, Vy, Vz, T, My, Mz]` at end 1 and at end 2.
 pub type EndForces = [[f64; 6]; 2];
 
-/// The index of a section force named `name` (one of [`COMPONENTS`]).
-pub fn component(name: &str, ctx: &str) -> Result<usize> {
-    COMPONENTS.iter().position(|c| *c == name).ok_or_else(|| {
+/// The index of `name` in `names`, or an error that calls it an unknown `what` and lists
+/// the accepted names.
+fn named(names: &[&str; 6], name: &str, what: &str, ctx: &str) -> Result<usize> {
+    names.iter().position(|c| *c == name).ok_or_else(|| {
         Error::input(format!(
-            "{ctx}: unknown section force \"{name}\"; accepted: {}",
-            COMPONENTS.map(|c| format!("\"{c}\"")).join(", ")
+            "{ctx}: unknown {what} \"{name}\"; accepted: {}",
+            names.map(|c| format!("\"{c}\"")).join(", ")
         ))
     })
+}
+
+/// The index of a section force named `name` (one of [`COMPONENTS`]).
+pub fn component(name: &str, ctx: &str) -> Result<usize> {
+    named(&COMPONENTS, name, "section force", ctx)
+}
+
+/// The index of a reaction named `name` (one of [`REACTION_NAMES`]).
+pub fn reaction_component(name: &str, ctx: &str) -> Result<usize> {
+    named(&REACTION_NAMES, name, "reaction", ctx)
 }
 
 /// The end (1 or 2 in scripts) as an index 0 or 1.
@@ -187,14 +198,15 @@ struct SupportLink {
 /// force, inertia, their own dashpots) less the external load there. Rayleigh damping,
 /// a model of the structure's dissipation as a whole, is in neither.
 pub(crate) struct ForceRecorder {
-    /// Beams whose section forces are evaluated (envelope order) and their mass matrices.
-    beams: Vec<(usize, Box<LocalMatrix>)>,
+    /// Beams whose section forces are evaluated (envelope order), with their mass
+    /// matrices and the equivalent loads of their self-weight (constant over the run).
+    beams: Vec<(usize, Box<LocalMatrix>, [f64; 12])>,
     /// For each recorded beam, its place in `beams`.
     recorded: Vec<usize>,
     reactions: Vec<usize>,
     links: Vec<SupportLink>,
-    /// The moving axles on the path at the sample: where each is and its load.
-    axles: Vec<(PointMap, f64)>,
+    /// The moving axles on the path at the sample: where each is and its force.
+    axles: Vec<(PointMap, NodeVec)>,
     forces: Vec<EndForces>,
     support_forces: Vec<NodeVec>,
     /// The values of the force columns of the last sample: 12 a recorded beam, 6 a support.
@@ -246,10 +258,13 @@ impl ForceRecorder {
         ids.extend_from_slice(beams);
         ids.sort_unstable();
         ids.dedup();
-        let mass_of = |e: usize| {
+        let enveloped = |e: usize| {
             let mut m = Box::new(LocalMatrix::zeros());
             model.elements[e].element().mass(model, &mut m);
-            m
+            let ElementDef::Beam(b) = &model.elements[e] else {
+                unreachable!("the ids are checked beams")
+            };
+            (e, m, weight_loads(model, b, model.gravity))
         };
         let recorded = beams
             .iter()
@@ -285,7 +300,7 @@ impl ForceRecorder {
             .collect();
         let n = ids.len();
         Ok(ForceRecorder {
-            beams: ids.iter().map(|&e| (e, mass_of(e))).collect(),
+            beams: ids.iter().map(|&e| enveloped(e)).collect(),
             recorded,
             reactions: reactions.to_vec(),
             links,
@@ -301,11 +316,23 @@ impl ForceRecorder {
         })
     }
 
+    /// The recorded beams (element ids), in column order.
+    pub fn recorded_beams(&self) -> Vec<usize> {
+        self.recorded
+            .iter()
+            .map(|&k| self.envelope.beams[k])
+            .collect()
+    }
+
+    /// The recorded supports (node ids), in column order.
+    pub fn reactions(&self) -> &[usize] {
+        &self.reactions
+    }
+
     /// The header of the force columns: `b{e}_{force}_{end}` for each recorded beam, then
     /// `r{node}_{fx..mz}` for each support.
     pub fn header(&self, out: &mut String) {
-        for &k in &self.recorded {
-            let e = self.envelope.beams[k];
+        for e in self.recorded_beams() {
             for end in 1..=2 {
                 for c in COMPONENTS {
                     out.push_str(&format!(",b{e}_{c}_{end}"));
@@ -328,17 +355,14 @@ impl ForceRecorder {
             _ => self.axles.clear(),
         }
         let motion = |n: usize| super::node_motion(s.asm, ts, n);
-        for (k, (e, mass)) in self.beams.iter().enumerate() {
+        for (k, (e, mass, weight)) in self.beams.iter().enumerate() {
             let ElementDef::Beam(b) = &model.elements[*e] else {
                 continue;
             };
-            let mut member = weight_loads(model, b, model.gravity);
+            let mut member = *weight;
             for (pm, p) in self.axles.iter().filter(|a| a.0.nodes == b.nodes) {
-                // f_k = C_kᵀ (0, 0, −p, 0, 0, 0): the axle's consistent loads on this beam
-                for k in 0..2 {
-                    for (j, f) in member[6 * k..6 * k + 6].iter_mut().enumerate() {
-                        *f -= pm.c[k][2][j] * p;
-                    }
+                for (f, x) in member.iter_mut().zip(pm.consistent_load(p).as_flattened()) {
+                    *f += x;
                 }
             }
             let acc = element_vector(b.nodes.map(|n| motion(n)[2]), 6);

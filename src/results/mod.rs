@@ -199,8 +199,6 @@ pub struct Recorder {
     node_labels: Vec<String>,
     /// The names of the recorded cables that have one.
     cable_names: Vec<(usize, String)>,
-    spec_beams: Vec<usize>,
-    spec_reactions: Vec<usize>,
     envelope: Envelope,
     /// Displacement and rotation vector of each node at the reference state (zero for the
     /// geometry as built). Rotations are subtracted as rotation vectors, exact to the
@@ -362,8 +360,6 @@ impl Recorder {
                 .iter()
                 .filter_map(|c| model.cable_names.get(c).map(|n| (*c, n.clone())))
                 .collect(),
-            spec_beams: spec.beams.clone(),
-            spec_reactions: spec.reactions.clone(),
             envelope: Envelope {
                 min: vec![[f64::INFINITY; 6]; n],
                 max: vec![[f64::NEG_INFINITY; 6]; n],
@@ -497,8 +493,6 @@ impl Recorder {
             frames,
             node_labels,
             cable_names,
-            spec_beams,
-            spec_reactions,
             ..
         } = self;
         if let Some(f) = &frames {
@@ -516,8 +510,8 @@ impl Recorder {
             file,
             nodes,
             cables,
-            beams: spec_beams,
-            reactions: spec_reactions,
+            beams: forces.recorded_beams(),
+            reactions: forces.reactions().to_vec(),
             node_labels,
             cable_names,
             beam_envelope: forces.envelope,

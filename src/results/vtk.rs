@@ -9,9 +9,8 @@
 //! (beams) and its cable (cable segments), −1 where it has none.
 
 use crate::model::{ElementDef, Model};
-use crate::output::{tmp_path, write_atomic};
+use crate::output::write_atomic;
 use crate::solve::modal::Modes;
-use crate::solve::newmark::TransientState;
 use crate::solve::statics::segment_force;
 use crate::solve::State;
 use crate::{Error, Result};
@@ -100,15 +99,6 @@ fn add_state(grid: &mut UnstructuredGridPiece, model: &Model, state: &State) {
 
 /// Write `grid` to `path` whole (a temporary file, then the rename).
 fn write_grid(grid: UnstructuredGridPiece, title: &str, path: &Path) -> Result<()> {
-    let io = |e: std::io::Error| Error::Io {
-        path: path.display().to_string(),
-        source: e,
-    };
-    if let Some(dir) = path.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir).map_err(io)?;
-        }
-    }
     let vtk = Vtk {
         version: Version::new_xml(1, 0),
         title: title.to_string(),
@@ -116,17 +106,10 @@ fn write_grid(grid: UnstructuredGridPiece, title: &str, path: &Path) -> Result<(
         data: DataSet::inline(grid),
         file_path: None,
     };
-    let tmp = tmp_path(path);
-    let file = std::fs::File::create(&tmp).map_err(io)?;
-    let written = vtk.write_xml(std::io::BufWriter::new(file));
-    if let Err(e) = written {
-        std::fs::remove_file(&tmp).ok();
-        return Err(Error::input(format!(
-            "{}: VTK output failed: {e}",
-            path.display()
-        )));
-    }
-    std::fs::rename(&tmp, path).map_err(io)
+    let mut xml = Vec::new();
+    vtk.write_xml(&mut xml)
+        .map_err(|e| Error::input(format!("{}: VTK output failed: {e}", path.display())))?;
+    write_atomic(path, &xml)
 }
 
 /// Refuse a path whose extension is not `want`, naming it.
@@ -221,9 +204,10 @@ pub fn export_mode_animation(
     let shape = modes.shapes(i)?;
     let period = 1.0 / modes.freq(i)?;
     let mut list = Vec::with_capacity(frames);
+    let base = model_grid(model);
     for k in 0..frames {
         let a = scale * (2.0 * std::f64::consts::PI * k as f64 / frames as f64).sin();
-        let mut grid = model_grid(model);
+        let mut grid = base.clone();
         let total = state
             .u
             .iter()
@@ -264,13 +248,12 @@ impl VtkSpec {
     }
 }
 
-/// The frames of a run written so far, and when the next is due.
+/// The frames of a run written so far.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub(crate) struct FramesMemory {
     frames: Vec<(f64, String)>,
-    /// The time of the first frame; frame times are on t0 + k·every.
+    /// The time of the first frame; frames are due at t0 + k·every.
     t0: f64,
-    next: f64,
 }
 
 /// Writes the frames of a run: at each record at or past the next output time, the
@@ -291,16 +274,22 @@ impl FrameWriter {
             memory: FramesMemory {
                 frames: Vec::new(),
                 t0,
-                next: t0,
             },
         }
     }
 
     /// Write a frame of the sample if one is due.
     pub fn sample(&mut self, s: &super::forces::Sample) -> Result<()> {
-        let ts: &TransientState = s.ts;
-        // a frame is due once the time has reached it (to round-off of the step sum)
-        if ts.time < self.memory.next - 1e-9 * self.spec.every {
+        let ts = s.ts;
+        // the output interval a time falls in (to round-off of the step sum); a frame is
+        // due at the first record of each interval
+        let (t0, every) = (self.memory.t0, self.spec.every);
+        let interval = |t: f64| ((t - t0) / every + 1e-9).floor();
+        let due = match self.memory.frames.last() {
+            None => ts.time >= t0 - 1e-9 * every,
+            Some(&(last, _)) => interval(ts.time) > interval(last),
+        };
+        if !due {
             return Ok(());
         }
         let model = s.model;
@@ -324,9 +313,6 @@ impl FrameWriter {
         let (file, rel) = frame_file(&self.spec.file, k);
         write_grid(grid, &format!("stayrail t = {} s", ts.time), &file)?;
         self.memory.frames.push((ts.time, rel));
-        let (t0, every) = (self.memory.t0, self.spec.every);
-        let passed = ((ts.time - t0) / every + 1e-9).floor();
-        self.memory.next = t0 + (passed + 1.0) * every;
         Ok(())
     }
 

@@ -9,8 +9,8 @@ use super::transient_api::HistoryRef;
 use super::{doc, Api, OrRhai, Rr};
 use crate::model::ElementDef;
 use crate::results::forces::{
-    cable_stress, component, end_index, modal_beam_forces, static_beam_forces, EndForces,
-    COMPONENTS, F_PU, REACTION_NAMES,
+    cable_stress, component, end_index, modal_beam_forces, reaction_component, static_beam_forces,
+    EndForces, COMPONENTS, F_PU,
 };
 use crate::{Error, Result};
 use rhai::{Array, Dynamic, Map};
@@ -169,12 +169,7 @@ pub fn register(api: &mut Api) {
     .register_into_engine(api.engine, |h: &mut HistoryRef, n: Dynamic, c: &str| -> Rr<Array> {
         let f = || -> Result<Array> {
             let n = index(&n, "reaction: node id")?;
-            let c = REACTION_NAMES.iter().position(|x| *x == c).ok_or_else(|| {
-                Error::input(format!(
-                    "reaction: unknown reaction \"{c}\"; accepted: {}",
-                    REACTION_NAMES.map(|x| format!("\"{x}\"")).join(", ")
-                ))
-            })?;
+            let c = reaction_component(c, "reaction")?;
             Ok(to_array(&h.0.reaction(n, c)?))
         };
         f().rhai()

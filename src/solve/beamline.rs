@@ -61,12 +61,19 @@ impl PointMap {
         out
     }
 
-    /// Add the consistent nodal loads of the point load `p` (force then moment, global)
-    /// into `fnode`: `f_k = C_kᵀ p`.
+    /// The consistent nodal loads of the point load `p` (force then moment, global) on the
+    /// element's two nodes: `f_k = C_kᵀ p`.
+    pub fn consistent_load(&self, p: &NodeVec) -> [NodeVec; 2] {
+        std::array::from_fn(|k| {
+            std::array::from_fn(|j| (0..6).map(|i| self.c[k][i][j] * p[i]).sum::<f64>())
+        })
+    }
+
+    /// Add the consistent nodal loads of the point load `p` into `fnode`.
     pub fn add_load(&self, p: &NodeVec, fnode: &mut [NodeVec]) {
-        for (k, &n) in self.nodes.iter().enumerate() {
-            for (j, f) in fnode[n].iter_mut().enumerate() {
-                *f += (0..6).map(|i| self.c[k][i][j] * p[i]).sum::<f64>();
+        for (&n, fk) in self.nodes.iter().zip(self.consistent_load(p)) {
+            for (f, x) in fnode[n].iter_mut().zip(fk) {
+                *f += x;
             }
         }
     }

@@ -148,18 +148,18 @@ impl MovingPath {
         for (i, &p) in self.axles.loads.iter().enumerate() {
             // Axles off the path carry nothing.
             self.line
-                .add_point_load(self.position(i, t), &[0.0, 0.0, -p, 0.0, 0.0, 0.0], fnode);
+                .add_point_load(self.position(i, t), &axle_force(p), fnode);
         }
     }
 
     /// The axles on the path at time `t`, each as its interpolation on the beam it is on
-    /// and its load (N, downwards), into `out` (cleared first; allocation-free once `out`
+    /// and its force (global), into `out` (cleared first; allocation-free once `out`
     /// holds as many as there are axles).
-    pub fn axles_on_path(&self, t: f64, out: &mut Vec<(PointMap, f64)>) {
+    pub fn axles_on_path(&self, t: f64, out: &mut Vec<(PointMap, NodeVec)>) {
         out.clear();
         for (i, &p) in self.axles.loads.iter().enumerate() {
             if let Some(pm) = self.line.at(self.position(i, t)) {
-                out.push((pm, p));
+                out.push((pm, axle_force(p)));
             }
         }
     }
@@ -168,6 +168,11 @@ impl MovingPath {
     pub fn axle_count(&self) -> usize {
         self.axles.loads.len()
     }
+}
+
+/// The force of an axle load `p` (N, acting downwards): global −z.
+fn axle_force(p: f64) -> NodeVec {
+    [0.0, 0.0, -p, 0.0, 0.0, 0.0]
 }
 
 #[cfg(test)]
