@@ -200,10 +200,83 @@ pub struct Model {
     pub track_nodes: Vec<usize>,
     /// Names given to nodes (`m.node(x, y, z, #{ name })`), for histories, files and plots.
     #[serde(default)]
-    pub node_names: std::collections::BTreeMap<usize, String>,
+    pub node_names: Names,
     /// Names given to stays (`m.cable(a, b, #{ name })`), such as the drawings' "C40".
     #[serde(default)]
-    pub cable_names: std::collections::BTreeMap<usize, String>,
+    pub cable_names: Names,
+}
+
+/// Names given to nodes or to cables, by id: unique among their kind, not empty, and
+/// without commas, quotes or line breaks, so that each can head a CSV column.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Names(std::collections::BTreeMap<usize, String>);
+
+impl Names {
+    /// Check that `name` may be given to `id` (`what`: "node" or "cable", for errors).
+    pub fn check(&self, what: &str, id: usize, name: &str) -> Result<()> {
+        if name.trim().is_empty() || name.contains([',', '"', '\n', '\r']) {
+            return Err(Error::input(format!(
+                "{what}: name \"{name}\" must not be empty nor hold commas, quotes or line breaks"
+            )));
+        }
+        match self.id(name) {
+            Some(other) if other != id => Err(Error::input(format!(
+                "{what}: name \"{name}\" is already {what} {other}'s"
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    /// Give `name` to `id`, once [`Names::check`] has passed.
+    pub fn insert(&mut self, id: usize, name: &str) {
+        self.0.insert(id, name.to_string());
+    }
+
+    /// The name of `id`, if it has one.
+    pub fn get(&self, id: usize) -> Option<&str> {
+        self.0.get(&id).map(String::as_str)
+    }
+
+    /// The id named `name`, if any.
+    pub fn id(&self, name: &str) -> Option<usize> {
+        self.0
+            .iter()
+            .find(|(_, v)| v.as_str() == name)
+            .map(|(k, _)| *k)
+    }
+
+    /// The id named `name`, or an error that lists the names there are.
+    pub fn find(&self, what: &str, ctx: &str, name: &str) -> Result<usize> {
+        self.id(name).ok_or_else(|| {
+            let known: Vec<String> = self.0.values().map(|v| format!("\"{v}\"")).collect();
+            Error::input(format!(
+                "{ctx}: no {what} is named \"{name}\" (named {what}s: {})",
+                if known.is_empty() {
+                    "none".to_string()
+                } else {
+                    known.join(", ")
+                }
+            ))
+        })
+    }
+
+    /// How files and plots call `id`: its name, or "{what} {id}".
+    pub fn label(&self, id: usize, what: &str) -> String {
+        self.get(id)
+            .map_or_else(|| format!("{what} {id}"), str::to_string)
+    }
+
+    /// The names of the ids in `ids` alone.
+    pub fn of(&self, ids: &[usize]) -> Names {
+        Names(
+            self.0
+                .iter()
+                .filter(|(k, _)| ids.contains(k))
+                .map(|(k, v)| (*k, v.clone()))
+                .collect(),
+        )
+    }
 }
 
 fn positive(ctx: &str, key: &str, x: f64) -> Result<f64> {
@@ -273,62 +346,6 @@ impl Model {
                 self.elements.len()
             ))),
         }
-    }
-
-    /// Give `name` to node or cable `id` in `names` (`what` says which, for errors): a name
-    /// is unique among its kind, not empty, and without commas, quotes or line breaks, so
-    /// that it can head a CSV column.
-    pub fn set_name(
-        names: &mut std::collections::BTreeMap<usize, String>,
-        what: &str,
-        id: usize,
-        name: &str,
-    ) -> Result<()> {
-        if name.trim().is_empty() || name.contains([',', '"', '\n', '\r']) {
-            return Err(Error::input(format!(
-                "{what}: name \"{name}\" must not be empty nor hold commas, quotes or line breaks"
-            )));
-        }
-        if let Some((other, _)) = names.iter().find(|(k, v)| v.as_str() == name && **k != id) {
-            return Err(Error::input(format!(
-                "{what}: name \"{name}\" is already {what} {other}'s"
-            )));
-        }
-        names.insert(id, name.to_string());
-        Ok(())
-    }
-
-    /// The id of the node or cable named `name` in `names`, or an error that lists the
-    /// names there are.
-    pub fn by_name(
-        names: &std::collections::BTreeMap<usize, String>,
-        what: &str,
-        ctx: &str,
-        name: &str,
-    ) -> Result<usize> {
-        names
-            .iter()
-            .find(|(_, v)| v.as_str() == name)
-            .map(|(k, _)| *k)
-            .ok_or_else(|| {
-                let known: Vec<String> = names.values().map(|v| format!("\"{v}\"")).collect();
-                Error::input(format!(
-                    "{ctx}: no {what} is named \"{name}\" (named {what}s: {})",
-                    if known.is_empty() {
-                        "none".to_string()
-                    } else {
-                        known.join(", ")
-                    }
-                ))
-            })
-    }
-
-    /// The label of node `n` in files and plots: its name, or "node n".
-    pub fn node_label(&self, n: usize) -> String {
-        self.node_names
-            .get(&n)
-            .cloned()
-            .unwrap_or_else(|| format!("node {n}"))
     }
 
     /// Add a node at `x`; returns its id.

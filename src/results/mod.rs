@@ -12,7 +12,7 @@
 
 use crate::model::element::vec3::{cross, mat_vec};
 use crate::model::element::{cable, ElementState};
-use crate::model::{Model, DOF_NAMES};
+use crate::model::{Model, Names, DOF_NAMES};
 use crate::output::tmp_path;
 use crate::solve::assembly::Assembler;
 use crate::solve::dofs::{NodeDofs, NONE};
@@ -195,10 +195,9 @@ pub struct Recorder {
     forces: ForceRecorder,
     /// The ParaView frames, if asked for.
     frames: Option<vtk::FrameWriter>,
-    /// How plots name each recorded node.
-    node_labels: Vec<String>,
-    /// The names of the recorded cables that have one.
-    cable_names: Vec<(usize, String)>,
+    /// The names of the recorded nodes and cables that have one.
+    node_names: Names,
+    cable_names: Names,
     envelope: Envelope,
     /// Displacement and rotation vector of each node at the reference state (zero for the
     /// geometry as built). Rotations are subtracted as rotation vectors, exact to the
@@ -310,9 +309,8 @@ impl Recorder {
         for &n in &spec.nodes {
             let label = model
                 .node_names
-                .get(&n)
-                .cloned()
-                .unwrap_or_else(|| format!("n{n}"));
+                .get(n)
+                .map_or_else(|| format!("n{n}"), str::to_string);
             for q in [Quantity::Disp, Quantity::Vel, Quantity::Acc] {
                 for d in DOF_NAMES {
                     header.push_str(&format!(",{label}_{}_{d}", q.name()));
@@ -322,9 +320,8 @@ impl Recorder {
         for &(c, ns, _) in &cables {
             let label = model
                 .cable_names
-                .get(&c)
-                .cloned()
-                .unwrap_or_else(|| format!("c{c}"));
+                .get(c)
+                .map_or_else(|| format!("c{c}"), str::to_string);
             for k in 0..ns {
                 header.push_str(&format!(",{label}_s{k}"));
             }
@@ -354,12 +351,8 @@ impl Recorder {
                 .vtk
                 .as_ref()
                 .map(|v| vtk::FrameWriter::new(v, start, nm.start_time())),
-            node_labels: spec.nodes.iter().map(|&n| model.node_label(n)).collect(),
-            cable_names: spec
-                .cables
-                .iter()
-                .filter_map(|c| model.cable_names.get(c).map(|n| (*c, n.clone())))
-                .collect(),
+            node_names: model.node_names.of(&spec.nodes),
+            cable_names: model.cable_names.of(&spec.cables),
             envelope: Envelope {
                 min: vec![[f64::INFINITY; 6]; n],
                 max: vec![[f64::NEG_INFINITY; 6]; n],
@@ -491,7 +484,7 @@ impl Recorder {
             envelope,
             forces,
             frames,
-            node_labels,
+            node_names,
             cable_names,
             ..
         } = self;
@@ -512,7 +505,7 @@ impl Recorder {
             cables,
             beams: forces.recorded_beams(),
             reactions: forces.reactions().to_vec(),
-            node_labels,
+            node_names,
             cable_names,
             beam_envelope: forces.envelope,
             envelope,
@@ -592,10 +585,9 @@ pub struct History {
     /// Recorded beams and supports, in column order.
     beams: Vec<usize>,
     reactions: Vec<usize>,
-    /// How plots name each recorded node: its name, or "node id".
-    node_labels: Vec<String>,
-    /// The names of the recorded cables that have one.
-    cable_names: Vec<(usize, String)>,
+    /// The names of the recorded nodes and cables that have one.
+    node_names: Names,
+    cable_names: Names,
     beam_envelope: BeamEnvelope,
     envelope: Envelope,
     stats: RunStats,
@@ -623,25 +615,14 @@ impl History {
         &self.nodes
     }
 
-    /// How plots name recorded node `node`: its name, or "node id".
-    pub fn node_label(&self, node: usize) -> String {
-        self.nodes
-            .iter()
-            .position(|&n| n == node)
-            .map_or_else(|| format!("node {node}"), |k| self.node_labels[k].clone())
+    /// The names of the recorded nodes that have one.
+    pub fn node_names(&self) -> &Names {
+        &self.node_names
     }
 
-    /// The recorded cable named `name`, if any.
-    pub fn cable_named(&self, name: &str) -> Option<usize> {
-        self.cable_names.iter().find(|c| c.1 == name).map(|c| c.0)
-    }
-
-    /// The recorded node named `name`, if any.
-    pub fn node_named(&self, name: &str) -> Option<usize> {
-        self.node_labels
-            .iter()
-            .position(|l| l == name)
-            .map(|k| self.nodes[k])
+    /// The names of the recorded cables that have one.
+    pub fn cable_names(&self) -> &Names {
+        &self.cable_names
     }
 
     /// Recorded cables (stay ids).

@@ -66,7 +66,7 @@ pub struct StaticsResult {
 /// A node given by its id or its name.
 fn node_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
     if let Some(name) = v.read_lock::<rhai::ImmutableString>() {
-        return Model::by_name(&m.node_names, "node", ctx, &name);
+        return m.node_names.find("node", ctx, &name);
     }
     let id = index(v, &format!("{ctx}: node id"))?;
     m.check_node(ctx, id)?;
@@ -76,7 +76,7 @@ fn node_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
 /// A cable given by its id or its name.
 pub(super) fn stay_of(m: &Model, ctx: &str, v: &Dynamic) -> Result<usize> {
     if let Some(name) = v.read_lock::<rhai::ImmutableString>() {
-        return Model::by_name(&m.cable_names, "cable", ctx, &name);
+        return m.cable_names.find("cable", ctx, &name);
     }
     let id = index(v, &format!("{ctx}: cable id"))?;
     m.check_stay(ctx, id)?;
@@ -314,14 +314,11 @@ pub fn register(api: &mut Api) {
                 ];
                 let name = o.req_str("name")?;
                 let mut s = m.write();
-                Model::set_name(
-                    &mut s.model.node_names.clone(),
-                    "node",
-                    s.model.nodes.len(),
-                    &name,
-                )?;
+                s.model
+                    .node_names
+                    .check("node", s.model.nodes.len(), &name)?;
                 let id = s.model.add_node(p)?;
-                Model::set_name(&mut s.model.node_names, "node", id, &name)?;
+                s.model.node_names.insert(id, &name);
                 Ok(id as i64)
             };
             f().rhai()
@@ -416,11 +413,11 @@ pub fn register(api: &mut Api) {
             let name = o.str_opt("name")?;
             if let Some(n) = &name {
                 // checked before the stay is added, so that a bad name adds nothing
-                Model::set_name(&mut s.model.cable_names.clone(), "cable", s.model.stays.len(), n)?;
+                s.model.cable_names.check("cable", s.model.stays.len(), n)?;
             }
             let id = s.model.add_stay(a, b, spec)?;
             if let Some(n) = &name {
-                Model::set_name(&mut s.model.cable_names, "cable", id, n)?;
+                s.model.cable_names.insert(id, n);
             }
             Ok(id as i64)
         };

@@ -6,6 +6,7 @@ use super::model_api::{ModelRef, Session};
 use super::opts::{index, indices, nums, to_array, Opts};
 use super::{doc, Api, OrRhai, Rr, ScriptEnv};
 use crate::analysis::transient::transient;
+use crate::model::Names;
 use crate::output;
 use crate::plot::{line_chart, Chart, Series};
 use crate::results::forces::EnvelopeBeams;
@@ -27,30 +28,26 @@ pub struct HistoryRef(pub Arc<History>);
 impl HistoryRef {
     /// A recorded node given by its id or by its name.
     fn node(&self, v: &Dynamic, ctx: &str) -> Result<usize> {
-        match v.read_lock::<rhai::ImmutableString>() {
-            Some(name) => self.0.node_named(&name).ok_or_else(|| {
-                Error::input(format!(
-                    "{ctx}: no recorded node is named \"{}\" (recorded nodes: {:?})",
-                    name.as_str(),
-                    self.0.nodes()
-                ))
-            }),
-            None => index(v, &format!("{ctx}: node id")),
-        }
+        recorded(v, ctx, "node", self.0.node_names(), self.0.nodes())
     }
 
     /// A recorded cable given by its id or by its name.
     pub(super) fn cable(&self, v: &Dynamic, ctx: &str) -> Result<usize> {
-        match v.read_lock::<rhai::ImmutableString>() {
-            Some(name) => self.0.cable_named(&name).ok_or_else(|| {
-                Error::input(format!(
-                    "{ctx}: no recorded cable is named \"{}\" (recorded cables: {:?})",
-                    name.as_str(),
-                    self.0.cables()
-                ))
-            }),
-            None => index(v, &format!("{ctx}: cable id")),
-        }
+        recorded(v, ctx, "cable", self.0.cable_names(), &self.0.cables())
+    }
+}
+
+/// The node or cable (`what`) that `v` gives by its id or by its name among the `names` of
+/// the recorded `ids`.
+fn recorded(v: &Dynamic, ctx: &str, what: &str, names: &Names, ids: &[usize]) -> Result<usize> {
+    match v.read_lock::<rhai::ImmutableString>() {
+        Some(name) => names.id(&name).ok_or_else(|| {
+            Error::input(format!(
+                "{ctx}: no recorded {what} is named \"{}\" (recorded {what}s: {ids:?})",
+                name.as_str()
+            ))
+        }),
+        None => index(v, &format!("{ctx}: {what} id")),
     }
 }
 
@@ -626,7 +623,7 @@ if s != () { print(s.message); }"),
                     Error::input(format!("plot_history: series[{i}] direction must be a string"))
                 })?;
                 let y = h.0.series(node, q, dof_index(&dir)?)?;
-                series.push(Series::line(format!("{} {dir}", h.0.node_label(node)), t.clone(), y));
+                series.push(Series::line(format!("{} {dir}", h.0.node_names().label(node, "node")), t.clone(), y));
             }
             // the default title names what is drawn: "Displacement of P2 top ux, node 4 uz"
             let names: Vec<&str> = series.iter().map(|s| s.name.as_str()).collect();
