@@ -422,8 +422,7 @@ fn word_start(text: &str) -> usize {
         .map_or(text.len(), |(i, _)| i)
 }
 
-/// The rustyline helper: completion from the session's names and its variables' methods,
-/// multi-line validation.
+/// The rustyline helper: completion from the session's names and its variables' methods.
 struct Helper {
     names: Vec<String>,
     methods: HashMap<String, Vec<String>>,

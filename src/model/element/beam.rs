@@ -76,6 +76,9 @@ pub struct BeamLocal {
     pub my: [f64; 2],
     /// End moments about local z at node 1 and node 2.
     pub mz: [f64; 2],
+    /// The corotated frame they are measured in (columns: local x along the current chord,
+    /// y and z).
+    pub frame: M3<f64>,
 }
 
 /// The initial element frame from the chord and an `up` vector: local x along the chord,
@@ -111,27 +114,6 @@ pub fn default_up(x1: &V3<f64>, x2: &V3<f64>) -> V3<f64> {
     } else {
         [0.0, 0.0, 1.0]
     }
-}
-
-/// The corotated frame's axes from the current chord direction `r1` and the mean `q` of
-/// the nodal triads' second axes: `r3` normal to both, `r2 = r3 × r1`.
-fn corotated_axes<T: Real>(r1: V3<T>, q: &V3<T>) -> [V3<T>; 3] {
-    let n = cross(&r1, q);
-    let r3 = scale(norm(&n).recip(), &n);
-    let r2 = cross(&r3, &r1);
-    [r1, r2, r3]
-}
-
-/// The corotated element frame at a trial state (columns: local x along the current chord,
-/// y and z), the frame the local results and the section forces are measured in.
-pub fn corotated_frame(g: &BeamGeom, t: &BeamTrial) -> M3<f64> {
-    let rg1 = mat_mul_f(t.rot1, &g.r0);
-    let rg2 = mat_mul_f(t.rot2, &g.r0);
-    let chord = add(&sub(&g.x2, &g.x1), &sub(&t.u2, &t.u1));
-    let r1 = scale(1.0 / norm(&chord), &chord);
-    let q = scale(0.5, &add(&col(&rg1, 1), &col(&rg2, 1)));
-    let [a, b, c] = corotated_axes(r1, &q);
-    [[a[0], b[0], c[0]], [a[1], b[1], c[1]], [a[2], b[2], c[2]]]
 }
 
 /// Section forces at a beam's two ends from its end actions `s` (the 12 forces and moments
@@ -171,7 +153,7 @@ fn force_generic<T: Real>(
     u2: V3<T>,
     rn1: &M3<T>,
     rn2: &M3<T>,
-) -> ([T; 12], [T; 7]) {
+) -> ([T; 12], [T; 7], [V3<T>; 3]) {
     let half = T::from(0.5);
     // Element triads at the two nodes (global).
     let rg1 = mat_mul_f(rn1, &g.r0);
@@ -185,8 +167,10 @@ fn force_generic<T: Real>(
     let q1 = col(&rg1, 1);
     let q2 = col(&rg2, 1);
     let q = scale(half, &add(&q1, &q2));
-    let rr = corotated_axes(r1, &q);
-    let [r1, r2, r3] = rr;
+    let n = cross(&r1, &q);
+    let r3 = scale(norm(&n).recip(), &n);
+    let r2 = cross(&r3, &r1);
+    let rr = [r1, r2, r3];
     // Local rotations.
     let local_rot = |rg: &M3<T>| -> (V3<T>, M3<T>, V3<T>, T, T) {
         let mut rb = [[T::from(0.0); 3]; 3];
@@ -267,12 +251,12 @@ fn force_generic<T: Real>(
         f[6 + i] = fu2[i];
         f[9 + i] = fw2[i];
     }
-    (f, [axial, torque, m1y, m2y, m1z, m2z, ubar])
+    (f, [axial, torque, m1y, m2y, m1z, m2z, ubar], rr)
 }
 
 /// Resisting force at a trial state (12 components, global axes) and the local results.
 pub fn resisting_force(p: &BeamProps, g: &BeamGeom, t: &BeamTrial) -> ([f64; 12], BeamLocal) {
-    let (f, l) = force_generic::<f64>(p, g, t.u1, t.u2, t.rot1, t.rot2);
+    let (f, l, [a, b, c]) = force_generic::<f64>(p, g, t.u1, t.u2, t.rot1, t.rot2);
     (
         f,
         BeamLocal {
@@ -280,6 +264,7 @@ pub fn resisting_force(p: &BeamProps, g: &BeamGeom, t: &BeamTrial) -> ([f64; 12]
             torque: l[1],
             my: [l[2], l[3]],
             mz: [l[4], l[5]],
+            frame: [[a[0], b[0], c[0]], [a[1], b[1], c[1]], [a[2], b[2], c[2]]],
         },
     )
 }
@@ -294,7 +279,7 @@ pub fn tangent(p: &BeamProps, g: &BeamGeom, t: &BeamTrial) -> SMatrix<f64, 12, 1
             let u2 = [d[6] + t.u2[0], d[7] + t.u2[1], d[8] + t.u2[2]];
             let rn1 = spin_first_order(&[d[3], d[4], d[5]], t.rot1);
             let rn2 = spin_first_order(&[d[9], d[10], d[11]], t.rot2);
-            let (f, _) = force_generic(p, g, u1, u2, &rn1, &rn2);
+            let (f, _, _) = force_generic(p, g, u1, u2, &rn1, &rn2);
             SVector::from(f)
         },
         &x0,
@@ -422,9 +407,9 @@ impl Beam {
         );
         let g = self.geom(at);
         let t = Self::trial(at);
-        let (f, _) = resisting_force(&p, &g, &t);
+        let (f, local) = resisting_force(&p, &g, &t);
         let s: [f64; 12] = std::array::from_fn(|i| f[i] - member[i]);
-        section_forces(&s, &corotated_frame(&g, &t))
+        section_forces(&s, &local.frame)
     }
 }
 
